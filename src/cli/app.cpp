@@ -1,0 +1,22 @@
+#include "cli/app.hpp"
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "lvsim/version.hpp"
+
+namespace lvsim {
+
+int runCli(int argc, char** argv) {
+  CLI::App app{"lvsim: pitch-plane simulation of a flexible, sloshing launch vehicle (LVSP/LVDP 1967)"};
+  app.set_version_flag("--version", std::string("lvsim ") + kVersion + " (git " + kGitCommit + ")");
+  app.require_subcommand(1);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return 0;
+}
+
+}  // namespace lvsim
