@@ -1,0 +1,35 @@
+#pragma once
+// The 1967 explicit cascade (Appendix B, B.5-B.36): the K, C and Q coefficients from their closed
+// forms (equations-notes §4), free and held on the stop, and the cascade evaluation itself.
+#include <array>
+
+#include "model/mass_matrix.hpp"
+
+namespace lvsim {
+
+struct CascadeCoefficients {
+  std::array<double, 164> K{};  // K[67..163] used (K74..K85 unused, notes E25); others zero
+  Mat3 C = Mat3::Zero();        // C(j, i) = C_ji: slosh row j, mode i (B.30)
+  std::array<double, 10> Q{};   // Q[1..9], column-major as B.29
+  double cond_A_se = 0;         // 2-norm condition number of the slosh-station pivot matrix
+  bool locked = false;          // gimbal held on its stop (second K set)
+};
+
+// Throws std::domain_error when the pivot A_se or the final 3x3 solve is singular.
+CascadeCoefficients computeCascade(const Section2& c, bool locked);
+
+// Accelerations q'' by the cascade B.5-B.33 (no linear solve). mode selects the beta terms (a
+// stuck mode needs a locked coefficient set: beta at s*beta_max, beta'' = 0).
+Vec9 cascadeAccelerations(const CascadeCoefficients& k, const Section2& c, const Vec9& q, const Vec9& qd,
+                          double beta_A, double alpha, const RigidAero& aero, GimbalMode mode,
+                          double beta_max);
+
+// Instruments by B.34-B.36 from the K coefficients.
+Sensors cascadeSensors(const CascadeCoefficients& k, const Section2& c, const Vec9& q, const Vec9& qd,
+                       const Vec9& qdd, double alpha);
+
+// Name and unit of K[n] for tables and listings ("" for the unused indices).
+const char* cascadeKUnits(int n);
+bool cascadeKUsed(int n);
+
+}  // namespace lvsim

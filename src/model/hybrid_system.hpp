@@ -1,0 +1,59 @@
+#pragma once
+// The interface between a model and the integrators: a smooth ODE per mode, mode-dependent
+// witness (root) functions with their resets, and known time discontinuities (Drake's witness
+// functions, Cantera's FuncEval). Models implement it; src/solvers/ drives it.
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+namespace lvsim {
+
+// One discrete event: what happened, when, and the state just before and after.
+struct EventRecord {
+  double t = 0;
+  std::string kind;          // e.g. "stick_pos", "graze", "release", "aero_switch", "breakpoint"
+  int witness = -1;          // index of the witness function that fired (-1: none, e.g. a time event)
+  int direction = 0;         // sign of the crossing (+1 rising, -1 falling)
+  int mode_before = 0, mode_after = 0;
+  Eigen::VectorXd y_before, y_after;
+  double detail = 0;         // kind-specific value (e.g. the free gimbal acceleration at contact)
+};
+
+class HybridOde {
+ public:
+  virtual ~HybridOde() = default;
+
+  virtual int size() const = 0;
+  // Right-hand side of the current mode; smooth in t and y within the mode (never tests a
+  // switching condition). Throws on non-finite results.
+  virtual void rhs(double t, const double* y, double* ydot) = 0;
+  // Analytic Jacobian d(ydot)/dy of the current mode, if the model has one.
+  virtual bool hasJacobian() const { return false; }
+  virtual void jacobian(double /*t*/, const double* /*y*/, Eigen::MatrixXd& /*J*/) {}
+
+  // Witness functions of the current mode (their number may change with the mode). Inactive
+  // entries must never sit at zero; directions: +1 rising only, -1 falling only, 0 both.
+  virtual int numWitnesses() const { return 0; }
+  virtual void witnesses(double /*t*/, const double* /*y*/, double* /*g*/) {}
+  virtual int witnessDirection(int /*i*/) const { return 0; }
+  // Applies the reset and mode switch of witness i located at t (y is updated in place). Returns
+  // false if the crossing causes no event (the integrator then just continues).
+  virtual bool handleWitness(double /*t*/, Eigen::VectorXd& /*y*/, int /*i*/, int /*direction*/,
+                             EventRecord& /*ev*/) {
+    return false;
+  }
+  // Immediately after a switch: does the new mode's exit condition already hold at t? If so,
+  // switch again (y updated) and return true. Called repeatedly until false (bounded by caller).
+  virtual bool checkModeExit(double /*t*/, Eigen::VectorXd& /*y*/, EventRecord& /*ev*/) { return false; }
+
+  virtual int mode() const { return 0; }
+  virtual void setMode(int /*mode*/) {}
+
+  // Known discontinuities in time (gain switches, table knots) within (t0, t1], sorted.
+  virtual std::vector<double> breakpoints(double /*t0*/, double /*t1*/) const { return {}; }
+
+  // Names and units of the state components (for failure reports and output files).
+  virtual std::vector<std::string> stateNames() const = 0;
+};
+
+}  // namespace lvsim
