@@ -1,0 +1,196 @@
+#include "io/toml_section.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace lvsim {
+
+toml::table parseTomlFile(const std::string& file) {
+  if (!std::filesystem::exists(file)) throw InputError(file, "", 0, "cannot open file");
+  try {
+    return toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, "", static_cast<long>(e.source().begin.line), std::string(e.description()));
+  }
+}
+
+std::vector<double> readCsvColumn(const std::string& file, const std::string& column) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, column, 0, "cannot open CSV file");
+  std::string lineText;
+  long lineNo = 0, col = -1;
+  std::vector<double> out;
+  while (std::getline(in, lineText)) {
+    ++lineNo;
+    if (lineText.empty() || lineText[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(lineText);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (col < 0) {
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i] == column) col = static_cast<long>(i);
+      if (col < 0) throw InputError(file, column, lineNo, "no such column in the header");
+      continue;
+    }
+    if (static_cast<std::size_t>(col) >= cells.size())
+      throw InputError(file, column, lineNo, "row has no value in this column");
+    char* end = nullptr;
+    const double v = std::strtod(cells[col].c_str(), &end);
+    if (end == cells[col].c_str() || !std::isfinite(v))
+      throw InputError(file, column, lineNo, "not a finite number: '" + cells[col] + "'");
+    out.push_back(v);
+  }
+  if (col < 0) throw InputError(file, column, lineNo, "no header line");
+  return out;
+}
+
+TomlSection::TomlSection(const toml::table& table, std::string file, std::string path)
+    : table_(table), file_(std::move(file)), path_(std::move(path)) {}
+
+void TomlSection::fail(const std::string& key, const std::string& what) const {
+  const toml::node* n = table_.get(key);
+  const long ln = n ? line(*n) : static_cast<long>(table_.source().begin.line);
+  throw InputError(file_, keyPath(key), ln, what);
+}
+
+bool TomlSection::has(const std::string& key) const { return table_.contains(key); }
+
+const toml::node& TomlSection::node(const std::string& key) const {
+  const toml::node* n = table_.get(key);
+  if (!n) fail(key, "missing key");
+  used_.insert(key);
+  return *n;
+}
+
+std::string TomlSection::string(const std::string& key) const {
+  const auto v = node(key).value<std::string>();
+  if (!v) fail(key, "expected a string");
+  return *v;
+}
+
+std::string TomlSection::stringOr(const std::string& key, const std::string& fallback) const {
+  return has(key) ? string(key) : fallback;
+}
+
+long TomlSection::integer(const std::string& key) const {
+  const toml::node& n = node(key);
+  if (!n.is_integer()) fail(key, "expected an integer");
+  return static_cast<long>(*n.value<int64_t>());
+}
+
+double TomlSection::toNumber(const toml::node& n, const std::string& key) const {
+  if (!n.is_number()) fail(key, "expected a number");
+  const double v = *n.value<double>();
+  if (!std::isfinite(v)) fail(key, "not a finite number");
+  return v;
+}
+
+double TomlSection::number(const std::string& key) const { return toNumber(node(key), key); }
+
+std::vector<double> TomlSection::numbers(const std::string& key) const {
+  const toml::array* a = node(key).as_array();
+  if (!a) fail(key, "expected an array of numbers");
+  std::vector<double> out;
+  for (const toml::node& n : *a) {
+    if (!n.is_number()) throw InputError(file_, keyPath(key), line(n), "expected a number");
+    const double v = *n.value<double>();
+    if (!std::isfinite(v)) throw InputError(file_, keyPath(key), line(n), "not a finite number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> TomlSection::matrix(const std::string& key) const {
+  const toml::array* a = node(key).as_array();
+  if (!a) fail(key, "expected an array of arrays of numbers");
+  std::vector<std::vector<double>> out;
+  for (const toml::node& row : *a) {
+    const toml::array* r = row.as_array();
+    if (!r) throw InputError(file_, keyPath(key), line(row), "expected an array of numbers");
+    std::vector<double> v;
+    for (const toml::node& n : *r) {
+      if (!n.is_number() || !std::isfinite(*n.value<double>()))
+        throw InputError(file_, keyPath(key), line(n), "expected a finite number");
+      v.push_back(*n.value<double>());
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+TomlSection TomlSection::section(const std::string& key) const {
+  const toml::table* t = node(key).as_table();
+  if (!t) fail(key, "expected a table");
+  return TomlSection(*t, file_, keyPath(key));
+}
+
+std::vector<TomlSection> TomlSection::sections(const std::string& key) const {
+  const toml::array* a = node(key).as_array();
+  if (!a || !a->is_array_of_tables()) fail(key, "expected an array of tables ([[" + key + "]])");
+  std::vector<TomlSection> out;
+  int i = 0;
+  for (const toml::node& n : *a)
+    out.emplace_back(*n.as_table(), file_, keyPath(key) + "[" + std::to_string(++i) + "]");
+  return out;
+}
+
+double TomlSection::convert(const TomlSection& s, const std::string& key, Kind kind) const {
+  const std::string u = s.string("units");
+  const auto f = siFactor(kind, u);
+  if (!f) s.fail("units", "unit '" + u + "' not accepted for " + keyPath(key) + " (accepted: " +
+                            acceptedUnits(kind) + ")");
+  return *f;
+}
+
+double TomlSection::quantity(const std::string& key, Kind kind) const {
+  const TomlSection s = section(key);
+  const double v = s.number("value") * convert(s, key, kind);
+  if (s.has("provenance")) s.provenance();
+  s.finish();
+  return v;
+}
+
+Provenance TomlSection::provenance(const std::string& key) const {
+  const TomlSection s = section(key);
+  Provenance p{s.string("source"), s.string("grade")};
+  static const std::set<std::string> grades{"P", "P-fig", "S", "D", "E", "R"};
+  if (!grades.count(p.grade)) s.fail("grade", "unknown grade '" + p.grade + "' (P, P-fig, S, D, E, R)");
+  s.finish();
+  return p;
+}
+
+TimeTable TomlSection::timeTable(const std::string& key, Kind kind) const {
+  const TomlSection s = section(key);
+  const double f = convert(s, key, kind);
+  std::vector<double> t, v;
+  if (s.has("file")) {
+    const std::filesystem::path csv =
+        std::filesystem::path(file_).parent_path() / s.string("file");
+    t = readCsvColumn(csv.string(), s.string("time_column"));
+    v = readCsvColumn(csv.string(), s.string("column"));
+  } else {
+    t = s.numbers("t");
+    v = s.numbers("value");
+  }
+  if (t.size() != v.size())
+    s.fail("value", "t and value differ in length (" + std::to_string(t.size()) + " vs " +
+                        std::to_string(v.size()) + ")");
+  if (t.empty()) s.fail("t", "empty table");
+  if (long i = firstNonIncreasing(t); i >= 0)
+    s.fail("t", "times not strictly increasing at entry " + std::to_string(i + 1));
+  for (double& x : v) x *= f;
+  TimeTable tt{Table1D(std::move(t), std::move(v)), s.provenance()};
+  s.finish();
+  return tt;
+}
+
+void TomlSection::finish() const {
+  for (const auto& [k, n] : table_) {
+    const std::string key(k.str());
+    if (!used_.count(key)) throw InputError(file_, keyPath(key), line(n), "unknown key");
+  }
+}
+
+}  // namespace lvsim
