@@ -123,6 +123,13 @@ TEST(GainSchedule, JumpsReportsDiscontinuitiesOnly) {
   // Counted: a_o at TGC2..4 (3), g_2 at TGC1, TGC7 (2), a_1 and K_N at TGC5, TGC6 (4), g_3 and g_4
   // at TGC8, TGC9 (4).
   EXPECT_EQ(j.size(), 13u);
+  // A continuous ramp whose rounding leaves a 1-ulp step: a_o1 - m_1 TGC1 - a_o = 1.1e-16 here.
+  GainScheduleParams r;
+  r.a_o = 0.9; r.m_1 = 0.003; r.TGC1 = 105; r.a_o1 = r.a_o + r.m_1 * r.TGC1;
+  r.a_o2 = r.a_o3 = r.a_o4 = r.a_o1 - r.m_1 * 200; r.TGC2 = r.TGC3 = r.TGC4 = r.TGC7 = 200;
+  const GainSchedule g(r);
+  ASSERT_NE(g.evaluate(105).a0, g.leftLimit(105).a0);  // the premise: rounding did leave a step
+  EXPECT_TRUE(g.jumps().empty()) << g.jumps().front();
 }
 
 TEST(GainSchedule, ValidationNamesTheViolatedPair) {
