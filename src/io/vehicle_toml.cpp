@@ -172,7 +172,7 @@ void readBending(const TomlSection& s, BendingSpec& b) {
     b.EI = readDistribution(s.section("EI"), Kind::Stiffness);
     if (s.has("lumped"))
       for (const TomlSection& l : s.sections("lumped")) {
-        LumpedMass lm{l.string("name"), l.quantity("x", Kind::Length), positiveQuantity(l, "mass", Kind::Mass),
+        LumpedMassSpec lm{l.string("name"), l.quantity("x", Kind::Length), positiveQuantity(l, "mass", Kind::Mass),
                       l.quantity("inertia", Kind::Inertia)};
         if (lm.inertia < 0) l.fail("inertia", "must not be negative");
         l.finish();

@@ -51,9 +51,9 @@ struct Distribution {
   std::vector<double> x, value;
 };
 
-struct LumpedMass {
+struct LumpedMassSpec {
   std::string name;
-  double x = 0, mass = 0, inertia = 0;
+  double x = 0, mass = 0, inertia = 0;  // station (m), kg, pitch inertia about its own CG (kg m^2)
 };
 
 struct BendingSpec {
@@ -61,7 +61,7 @@ struct BendingSpec {
   std::vector<double> stations;      // Direct: the grid of ModeSetNode Y/Yp
   std::vector<ModeSetNode> nodes;    // Direct: sorted by t
   Distribution mu_dry, EI;           // Beam: dry mass per length (kg/m), stiffness (N m^2)
-  std::vector<LumpedMass> lumped;    // Beam
+  std::vector<LumpedMassSpec> lumped;  // Beam
   Vec3 zeta_b = Vec3::Constant(0.005);  // Beam: modal damping
   int elements = 100;                // Beam
   Provenance provenance;
