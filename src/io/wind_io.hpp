@@ -1,0 +1,84 @@
+#pragma once
+// Wind input files: the synthetic / reversed-shear data file (TOML, configs/wind/), measured profiles and
+// reference trajectories (CSV with units in the header), the [wind] table of a case file, and CSV output.
+// Formats: docs/wind.md. All errors are InputError ("file:line: key: what").
+#include <iosfwd>
+#include <limits>
+#include <map>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "model/wind.hpp"
+
+namespace lvsim {
+
+struct Provenance {
+  std::string source, grade;  // grade: P, P-fig, S, D, E, R or GAP (saturn-v-as506-data.md §0)
+};
+
+// Contents of a synthetic wind data file.
+struct SyntheticWindData {
+  std::string file, title;
+  bool placeholder = true;  // the file's own flag: true = the numbers are not criteria data
+  std::string placeholder_note;
+  std::map<std::string, Table1D> envelopes;  // [envelope.NAME], e.g. "annual", "may_december"
+  ShearTable buildup, backoff;
+  Gust gust;
+  double sample_step = 25.0;                    // m, [sampling] sample_step_m (numerical, optional)
+  std::map<std::string, Provenance> provenance;  // "envelope.annual", "shear.buildup", "gust", ...
+
+  // The construction inputs with one named envelope; throws InputError for an unknown name.
+  SyntheticSpec spec(const std::string& envelope) const;
+};
+
+SyntheticWindData readSyntheticWindFile(const std::string& path);
+
+// Measured profile CSV: '#' comment lines; a header naming the columns altitude, speed, direction with
+// units in brackets (altitude [m|km|ft], speed [m/s|kt|ft/s], direction [deg], FROM, 0..360), e.g.
+// "altitude[km],speed[kt],direction[deg]"; one row per altitude, strictly increasing.
+WindProfile readMeasuredWindCsv(const std::string& path);
+
+// Reference trajectory CSV: columns t[s], altitude[m|km|ft], V[m/s|ft/s|kt], Mach[-] (or no unit),
+// q[Pa|kPa|lbf/ft2], chi_c[deg|rad]; t strictly increasing.
+ReferenceTrajectory readTrajectoryCsv(const std::string& path, Interp interp = Interp::Linear);
+
+WindTrigger parseWindTrigger(const std::string& s);  // mach1, max_qalpha, max_q, max_qdot, mach2
+WindPlane parseWindPlane(const std::string& s);      // pitch, yaw
+std::string toString(WindTrigger t);
+std::string toString(WindPlane p);
+
+// One wind case (the [wind] table of a case file, or the `lvsim wind` options).
+struct WindCase {
+  std::string kind = "none";  // none, synthetic, reversed_shear, measured
+  std::string profile_file;   // TOML data file (synthetic, reversed_shear) or CSV (measured)
+  std::string envelope = "annual";
+  WindTrigger trigger = WindTrigger::MaxQAlpha;
+  double h_ref = std::numeric_limits<double>::quiet_NaN();  // m; finite: overrides the trigger
+  WindPlane plane = WindPlane::Pitch;
+  double azimuth_deg = std::numeric_limits<double>::quiet_NaN();  // flight azimuth, measured profiles
+  double sign = 1.0;
+};
+
+// Keys: kind, profile (path relative to the case file's directory), envelope, trigger, h_ref_km, plane,
+// azimuth_deg, sign. Unknown keys are errors.
+WindCase parseWindCase(const toml::table& wind, const std::string& case_file);
+
+// The profile of a case. traj may be null when no trigger is needed (kind none/measured, or h_ref given).
+struct WindSetup {
+  WindProfile profile;
+  double t_ref = std::numeric_limits<double>::quiet_NaN();  // trigger time (s), synthetic kinds
+  double h_ref = std::numeric_limits<double>::quiet_NaN();  // reference altitude (m)
+  bool placeholder = false;                                 // the data file's placeholder flag
+  std::string description;                                  // one line for listings and CSV headers
+};
+WindSetup buildWindSetup(const WindCase& c, const ReferenceTrajectory* traj);
+WindExcitation makeWindExcitation(const WindCase& c, const WindSetup& s, const ReferenceTrajectory& traj);
+
+// CSV output ('#' comment lines first). Profile: altitude[m],speed[m/s][,direction[deg]] at its knots.
+void writeWindProfileCsv(std::ostream& os, const WindProfile& p, const std::vector<std::string>& comments);
+// alpha_w at the table's knots: t[s],altitude[m],V[m/s],chi_c[deg],V_w[m/s],alpha_w[rad],alpha_w[deg].
+void writeAlphaWCsv(std::ostream& os, const WindExcitation& w, const Table1D& alpha_w,
+                    const std::vector<std::string>& comments);
+
+}  // namespace lvsim
