@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/cmd_data.hpp"
+#include "cli/cmd_wind.hpp"
 #include "lvsim/version.hpp"
 
 namespace lvsim {
@@ -11,8 +13,12 @@ int runCli(int argc, char** argv) {
   CLI::App app{"lvsim: pitch-plane simulation of a flexible, sloshing launch vehicle (LVSP/LVDP 1967)"};
   app.set_version_flag("--version", std::string("lvsim ") + kVersion + " (git " + kGitCommit + ")");
   app.require_subcommand(1);
+  addDataCommand(app, argc, argv);
+  addWindCommand(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // the subcommand has printed its one-line error
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

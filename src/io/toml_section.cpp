@@ -57,6 +57,11 @@ void TomlSection::fail(const std::string& key, const std::string& what) const {
 
 bool TomlSection::has(const std::string& key) const { return table_.contains(key); }
 
+bool TomlSection::isTable(const std::string& key) const {
+  const toml::node* n = table_.get(key);
+  return n && n->is_table();
+}
+
 const toml::node& TomlSection::node(const std::string& key) const {
   const toml::node* n = table_.get(key);
   if (!n) fail(key, "missing key");
@@ -168,8 +173,12 @@ TimeTable TomlSection::timeTable(const std::string& key, Kind kind) const {
   if (s.has("file")) {
     const std::filesystem::path csv =
         std::filesystem::path(file_).parent_path() / s.string("file");
-    t = readCsvColumn(csv.string(), s.string("time_column"));
-    v = readCsvColumn(csv.string(), s.string("column"));
+    try {
+      t = readCsvColumn(csv.string(), s.string("time_column"));
+      v = readCsvColumn(csv.string(), s.string("column"));
+    } catch (const InputError& e) {
+      s.fail("file", e.what());  // name the TOML key as well as the CSV location
+    }
   } else {
     t = s.numbers("t");
     v = s.numbers("value");

@@ -17,6 +17,7 @@ class TomlSection {
   TomlSection(const toml::table& table, std::string file, std::string path);
 
   bool has(const std::string& key) const;
+  bool isTable(const std::string& key) const;
   std::string string(const std::string& key) const;
   std::string stringOr(const std::string& key, const std::string& fallback) const;
   long integer(const std::string& key) const;

@@ -28,7 +28,7 @@ double positiveQuantity(const TomlSection& s, const std::string& key, Kind kind)
 
 std::vector<double> readNodes(const TomlSection& root) {
   std::vector<double> nodes;
-  if (root.has("nodes") && root.section("nodes").has("from")) {
+  if (root.has("nodes") && root.isTable("nodes")) {
     const TomlSection n = root.section("nodes");
     const double from = n.number("from"), to = n.number("to"), step = n.number("step");
     if (!(step > 0) || !(to > from)) n.fail("step", "need step > 0 and to > from");

@@ -1,0 +1,207 @@
+#include "io/data_output.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "io/h5file.hpp"
+
+namespace lvsim {
+
+namespace {
+
+std::vector<double> nodeTimes(const DataProgramResult& r) {
+  std::vector<double> t;
+  for (const Section2& c : r.coefficients) t.push_back(c.t);
+  return t;
+}
+
+// One column per Section 2 field over the nodes, in visitSection2 order.
+struct Column {
+  std::string name, units, long_name;
+  std::vector<double> values;
+};
+
+std::vector<Column> section2Columns(const DataProgramResult& r) {
+  std::vector<Column> cols;
+  Section2 probe;
+  visitSection2([&](const FieldInfo& f, double&) { cols.push_back({fieldName(f.name, f.i, f.k), f.units, f.long_name, {}}); }, probe);
+  for (Section2 c : r.coefficients) {
+    std::size_t n = 0;
+    visitSection2([&](const FieldInfo&, double& v) { cols[n++].values.push_back(v); }, c);
+  }
+  return cols;
+}
+
+std::vector<Column> cascadeColumns(const std::vector<CascadeCoefficients>& set) {
+  std::vector<Column> cols;
+  char buf[16];
+  for (int n = 67; n <= 163; ++n) {
+    if (!cascadeKUsed(n)) continue;
+    std::snprintf(buf, sizeof buf, "K%03d", n);
+    Column c{buf, cascadeKUnits(n), std::string("cascade coefficient K") + std::to_string(n) + " (Appendix B)", {}};
+    for (const auto& k : set) c.values.push_back(k.K[n]);
+    cols.push_back(std::move(c));
+  }
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      Column c{"C_" + std::to_string(j + 1) + std::to_string(i + 1), "1",
+               "cascade coefficient C_ji (slosh row j, mode i; B.30)", {}};
+      for (const auto& k : set) c.values.push_back(k.C(j, i));
+      cols.push_back(std::move(c));
+    }
+  for (int n = 1; n <= 9; ++n) {
+    Column c{"Q" + std::to_string(n), "1", "cascade coefficient Q (B.29, column-major)", {}};
+    for (const auto& k : set) c.values.push_back(k.Q[n]);
+    cols.push_back(std::move(c));
+  }
+  Column cond{"cond_A_se", "1", "2-norm condition number of the slosh-station pivot A_se", {}};
+  for (const auto& k : set) cond.values.push_back(k.cond_A_se);
+  cols.push_back(std::move(cond));
+  return cols;
+}
+
+std::vector<Column> physicalColumns(const DataProgramResult& r) {
+  using Get = std::function<double(const PhysicalPoint&)>;
+  struct Spec { const char* name; const char* units; const char* long_name; Get get; };
+  std::vector<Spec> specs = {
+      {"F", "N", "total thrust", [](const PhysicalPoint& p) { return p.F; }},
+      {"F_c", "N", "control-engine thrust", [](const PhysicalPoint& p) { return p.F_c; }},
+      {"D", "N", "axial drag", [](const PhysicalPoint& p) { return p.D; }},
+      {"m", "kg", "vehicle mass", [](const PhysicalPoint& p) { return p.m; }},
+      {"I", "kg m^2", "pitch inertia about the CG", [](const PhysicalPoint& p) { return p.I; }},
+      {"x_cg", "m", "CG station", [](const PhysicalPoint& p) { return p.x_cg; }},
+      {"q", "Pa", "dynamic pressure", [](const PhysicalPoint& p) { return p.q; }},
+      {"V", "m/s", "speed relative to the air", [](const PhysicalPoint& p) { return p.V; }},
+      {"mach", "1", "Mach number", [](const PhysicalPoint& p) { return p.mach; }},
+      {"altitude", "m", "altitude", [](const PhysicalPoint& p) { return p.altitude; }},
+      {"chi_c", "rad", "commanded pitch attitude from vertical", [](const PhysicalPoint& p) { return p.chi_c; }},
+      {"C_Nalpha", "1/rad", "normal-force gradient", [](const PhysicalPoint& p) { return p.C_Nalpha; }},
+      {"x_cp", "m", "centre-of-pressure station", [](const PhysicalPoint& p) { return p.x_cp; }},
+  };
+  for (int i = 0; i < 3; ++i) {
+    static const char* mode_names[3][3] = {{"f_b_1", "omega_b_1", "T_1"}, {"f_b_2", "omega_b_2", "T_2"}, {"f_b_3", "omega_b_3", "T_3"}};
+    static const char* slosh_names[3][4] = {{"m_s_1", "x_s_1", "f_s_1", "omega_s_1"}, {"m_s_2", "x_s_2", "f_s_2", "omega_s_2"},
+                                            {"m_s_3", "x_s_3", "f_s_3", "omega_s_3"}};
+    specs.push_back({mode_names[i][0], "Hz", "bending mode frequency", [i](const PhysicalPoint& p) { return p.omega_b(i) / (2 * M_PI); }});
+    specs.push_back({mode_names[i][1], "rad/s", "bending mode frequency", [i](const PhysicalPoint& p) { return p.omega_b(i); }});
+    specs.push_back({mode_names[i][2], "kg", "bending generalized mass", [i](const PhysicalPoint& p) { return p.T(i); }});
+    specs.push_back({slosh_names[i][0], "kg", "slosh mass", [i](const PhysicalPoint& p) { return p.m_s(i); }});
+    specs.push_back({slosh_names[i][1], "m", "slosh mass station", [i](const PhysicalPoint& p) { return p.x_s(i); }});
+    specs.push_back({slosh_names[i][2], "Hz", "slosh frequency", [i](const PhysicalPoint& p) { return p.omega_s(i) / (2 * M_PI); }});
+    specs.push_back({slosh_names[i][3], "rad/s", "slosh frequency", [i](const PhysicalPoint& p) { return p.omega_s(i); }});
+  }
+  std::vector<Column> cols;
+  for (const Spec& s : specs) {
+    Column c{s.name, s.units, s.long_name, {}};
+    for (const PhysicalPoint& p : r.points) c.values.push_back(s.get(p));
+    cols.push_back(std::move(c));
+  }
+  return cols;
+}
+
+std::vector<Column> diagnosticColumns(const DataProgramResult& r) {
+  std::vector<Column> cols = {{"asymmetry", "1", "max|S - S^T|/max|S| of S = D*M", {}},
+                              {"cholesky_ok", "1", "1 if D*M is positive definite", {}},
+                              {"det_M", "1", "determinant of M (mixed units)", {}},
+                              {"cond_M", "1", "2-norm condition number of M", {}},
+                              {"cond_A_se_free", "1", "condition of the slosh pivot, free gimbal", {}},
+                              {"cond_A_se_locked", "1", "condition of the slosh pivot, gimbal held", {}}};
+  for (const NodeDiagnostics& d : r.diagnostics) {
+    cols[0].values.push_back(d.asymmetry);
+    cols[1].values.push_back(d.cholesky_ok ? 1.0 : 0.0);
+    cols[2].values.push_back(d.det_M);
+    cols[3].values.push_back(d.cond_M);
+    cols[4].values.push_back(d.cond_A_se_free);
+    cols[5].values.push_back(d.cond_A_se_locked);
+  }
+  return cols;
+}
+
+void writeGroup(H5Writer& w, const std::string& group, const std::vector<double>& t, const std::vector<Column>& cols) {
+  w.writeScale(group, "time", t, "s", "flight time");
+  for (const Column& c : cols) w.writeSeries(group, c.name, "time", c.values, c.units, c.long_name);
+}
+
+std::string joinLines(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : "\n") + x;
+  return s;
+}
+
+void listingBlock(std::ostream& out, const std::string& title, const std::vector<double>& t, const std::vector<Column>& cols) {
+  constexpr std::size_t kPerBlock = 6;
+  out << "\n" << title << "\n";
+  for (std::size_t c0 = 0; c0 < cols.size(); c0 += kPerBlock) {
+    char buf[64];
+    out << "\n     TIME (s)";
+    for (std::size_t c = c0; c < std::min(cols.size(), c0 + kPerBlock); ++c) {
+      std::snprintf(buf, sizeof buf, " %15s", cols[c].name.c_str());
+      out << buf;
+    }
+    out << "\n             ";
+    for (std::size_t c = c0; c < std::min(cols.size(), c0 + kPerBlock); ++c) {
+      std::snprintf(buf, sizeof buf, " %15s", ("[" + cols[c].units + "]").c_str());
+      out << buf;
+    }
+    out << "\n";
+    for (std::size_t n = 0; n < t.size(); ++n) {
+      std::snprintf(buf, sizeof buf, "%13.4f", t[n]);
+      out << buf;
+      for (std::size_t c = c0; c < std::min(cols.size(), c0 + kPerBlock); ++c) {
+        std::snprintf(buf, sizeof buf, " %15.7E", cols[c].values[n]);
+        out << buf;
+      }
+      out << "\n";
+    }
+  }
+}
+
+}  // namespace
+
+std::string fieldName(const char* name, int i, int k) {
+  std::string s = name;
+  if (i > 0) s += "_" + std::to_string(i);
+  if (k > 0) s += std::to_string(k);
+  return s;
+}
+
+void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov) {
+  H5Writer w(path);
+  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  w.setStringAttr("/", "variant", r.variant == Variant::Resolved ? "resolved" : "1967-literal");
+  w.setStringAttr("/", "placeholders", joinLines(r.placeholders));
+  w.setIntAttr("/", "n_placeholders", static_cast<std::int64_t>(r.placeholders.size()));
+  const std::vector<double> t = nodeTimes(r);
+  writeGroup(w, "section2", t, section2Columns(r));
+  writeGroup(w, "cascade_free", t, cascadeColumns(r.cascade_free));
+  writeGroup(w, "cascade_locked", t, cascadeColumns(r.cascade_locked));
+  writeGroup(w, "physical", t, physicalColumns(r));
+  writeGroup(w, "diagnostics", t, diagnosticColumns(r));
+  w.commit();
+}
+
+void writeDataProgramListing(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(path + ": cannot create listing file");
+    out << "LAUNCH VEHICLE DATA PROGRAM (lvsim) -- COEFFICIENTS VERSUS FLIGHT TIME\n";
+    for (const auto& [k, v] : prov)
+      if (k != "input_text") out << "  " << k << ": " << v << "\n";
+    out << "  variant: " << (r.variant == Variant::Resolved ? "resolved" : "1967-literal") << "\n";
+    out << "  placeholder inputs (grade E or R): " << r.placeholders.size() << "\n";
+    for (const auto& p : r.placeholders) out << "    " << p << "\n";
+    const std::vector<double> t = nodeTimes(r);
+    listingBlock(out, "PHYSICAL INPUTS", t, physicalColumns(r));
+    listingBlock(out, "SECTION 2 COEFFICIENTS", t, section2Columns(r));
+    listingBlock(out, "CASCADE COEFFICIENTS, GIMBAL FREE", t, cascadeColumns(r.cascade_free));
+    listingBlock(out, "CASCADE COEFFICIENTS, GIMBAL HELD ON ITS STOP", t, cascadeColumns(r.cascade_locked));
+    listingBlock(out, "MASS-MATRIX CHECKS", t, diagnosticColumns(r));
+    if (!out) throw std::runtime_error(path + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace lvsim

@@ -1,0 +1,113 @@
+// The Data Program on the synthetic test vehicle: cascade = LU at every node, D*M SPD, and the
+// aero integrals against closed forms.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "io/vehicle_toml.hpp"
+#include "model/data_program.hpp"
+#include "support/random_point.hpp"
+
+using namespace lvsim;
+
+namespace {
+
+const std::string kVehicle = std::string(LVSIM_SOURCE_DIR) + "/tests/data/vehicle_small.toml";
+constexpr double kBetaMax = 5.15 * M_PI / 180.0;
+
+// Componentwise forward-error scale of a backward-stable solve (see test_cascade.cpp).
+Vec9 solutionScale(const MassSystem& s, const Vec9& a) {
+  return s.M.inverse().cwiseAbs() * (s.M.cwiseAbs() * a.cwiseAbs() + s.f.cwiseAbs());
+}
+
+}  // namespace
+
+TEST(DataProgram, CascadeEqualsMassMatrixAtEveryNode) {
+  const DataProgramResult r = runDataProgram(readVehicleToml(kVehicle), Variant::Resolved);
+  ASSERT_EQ(r.coefficients.size(), 11u);
+  std::mt19937_64 rng(5);
+  int states = 0;
+  for (std::size_t n = 0; n < r.coefficients.size(); ++n) {
+    const Section2& c = r.coefficients[n];
+    for (int k = 0; k < 100; ++k, ++states)
+      for (GimbalMode mode : {GimbalMode::Free, GimbalMode::StuckPos, GimbalMode::StuckNeg}) {
+        Vec9 q = test::randomVec9(rng, 0.05), qd = test::randomVec9(rng, 0.05);
+        if (mode != GimbalMode::Free) q(kBeta) = stopSide(mode) * kBetaMax, qd(kBeta) = 0;
+        const double alpha = angleOfAttack(c, q, qd, 0.02, 1.0);
+        const RigidAero aero = linearRigidAero(c, alpha);
+        const MassSystem sys = assembleMassSystem(c, q, qd, 0.01, alpha, aero, mode, kBetaMax);
+        const Vec9 a = solveAccelerations(sys);
+        const auto& K = mode == GimbalMode::Free ? r.cascade_free[n] : r.cascade_locked[n];
+        const Vec9 b = cascadeAccelerations(K, c, q, qd, 0.01, alpha, aero, mode, kBetaMax);
+        const Vec9 scale = solutionScale(sys, a);
+        for (int i = 0; i < kDof; ++i) ASSERT_LE(std::abs(a(i) - b(i)), 1e-12 * scale(i)) << "node " << n << " dof " << i;
+      }
+  }
+  EXPECT_GE(states, 1000);
+}
+
+TEST(DataProgram, KineticEnergyMatrixIsSymmetricPositiveDefiniteAtEveryNode) {
+  const DataProgramResult r = runDataProgram(readVehicleToml(kVehicle), Variant::Resolved);
+  for (const NodeDiagnostics& d : r.diagnostics) {
+    EXPECT_LE(d.asymmetry, 1e-14);  // products of the same inputs in another order
+    EXPECT_TRUE(d.cholesky_ok);
+    EXPECT_GT(d.det_M, 0);
+    EXPECT_LT(d.cond_A_se_free, 1e6);
+  }
+}
+
+TEST(DataProgram, BendingModesRiseAsPropellantDrains) {
+  const DataProgramResult r = runDataProgram(readVehicleToml(kVehicle), Variant::Resolved);
+  for (std::size_t n = 1; n < r.points.size(); ++n) EXPECT_GT(r.points[n].omega_b(0), r.points[n - 1].omega_b(0));
+}
+
+namespace {
+// Polynomials as ascending coefficient vectors, for exact closed-form integrals.
+using Poly = std::vector<double>;
+Poly mul(const Poly& a, const Poly& b) {
+  Poly c(a.size() + b.size() - 1, 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) c[i + j] += a[i] * b[j];
+  return c;
+}
+Poly deriv(const Poly& a) {
+  Poly d;
+  for (std::size_t i = 1; i < a.size(); ++i) d.push_back(i * a[i]);
+  return d.empty() ? Poly{0.0} : d;
+}
+double eval(const Poly& a, double x) {
+  double s = 0;
+  for (std::size_t i = a.size(); i-- > 0;) s = s * x + a[i];
+  return s;
+}
+double integral(const Poly& a, double lo, double hi) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * (std::pow(hi, i + 1) - std::pow(lo, i + 1)) / (i + 1);
+  return s;
+}
+}  // namespace
+
+TEST(DataProgram, AeroIntegralsOfUniformDistributionMatchClosedForms) {
+  // Cubic mode shapes are reproduced exactly by the cubic Hermite stations; the integrands are
+  // polynomials of degree <= 6, integrated exactly by the 5-point Gauss rule: rounding only.
+  const double L = 100, c0 = 0.04, x_cg = 40;
+  const Poly shapes[3] = {{1, -0.03, 0.0004, -0.000002}, {-0.5, 0.02, 0.0001, 0.0000012}, {0.3, 0.01, -0.0005, 0.000004}};
+  ModeShapeSet m;
+  for (int s = 0; s <= 10; ++s) m.x.push_back(L * s / 10.0);
+  for (int i = 0; i < 3; ++i)
+    for (double x : m.x) m.Y[i].push_back(eval(shapes[i], x)), m.Yp[i].push_back(eval(deriv(shapes[i]), x));
+  PhysicalPoint p;
+  aeroIntegrals({0, 35, L}, {c0, c0, c0}, x_cg, m, p);
+  const Poly lever{-x_cg, 1};
+  for (int i = 0; i < 3; ++i) {
+    const Poly Yi = shapes[i], Ypi = deriv(shapes[i]);
+    auto tol = [](double v) { return 1e-12 * std::max(1.0, std::abs(v)); };
+    EXPECT_NEAR(p.C_Nbl(i), c0 * integral(Ypi, 0, L), tol(p.C_Nbl(i)));
+    EXPECT_NEAR(p.C_mbl(i), c0 * integral(mul(lever, Ypi), 0, L), tol(p.C_mbl(i)));
+    EXPECT_NEAR(p.C_Abl(i), c0 * integral(Yi, 0, L), tol(p.C_Abl(i)));
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(p.C_bl(i, k), c0 * integral(mul(Yi, deriv(shapes[k])), 0, L), tol(p.C_bl(i, k)));
+      EXPECT_NEAR(p.C_dbl(i, k), c0 * integral(mul(Yi, shapes[k]), 0, L), tol(p.C_dbl(i, k)));
+    }
+  }
+}
