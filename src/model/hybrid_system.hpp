@@ -30,6 +30,11 @@ class HybridOde {
   // Analytic Jacobian d(ydot)/dy of the current mode, if the model has one.
   virtual bool hasJacobian() const { return false; }
   virtual void jacobian(double /*t*/, const double* /*y*/, Eigen::MatrixXd& /*J*/) {}
+  // Structural nonzeros of the Jacobian, valid in every mode (true: may be nonzero). A sparse
+  // linear solver (KLU) builds its fixed pattern from it, plus the diagonal. Default: dense.
+  virtual Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> jacobianPattern() const {
+    return Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(size(), size(), true);
+  }
 
   // Witness functions of the current mode (their number may change with the mode). Inactive
   // entries must never sit at zero; directions: +1 rising only, -1 falling only, 0 both.

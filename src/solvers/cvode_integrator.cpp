@@ -1,0 +1,471 @@
+#include "solvers/cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <limits>
+#include <sstream>
+
+namespace lvsim {
+
+namespace {
+
+std::string failureMessage(const std::string& flag, double t,
+                           const std::vector<WeightedError>& worst, const std::string& detail) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "integration failed at t = " << t << " s: " << flag;
+  if (!detail.empty()) os << ": " << detail;
+  if (!worst.empty()) {
+    os.precision(3);
+    os << "; largest weighted local errors:";
+    for (const auto& w : worst) os << ' ' << w.name << '=' << w.value;
+  }
+  return os.str();
+}
+
+bool allFinite(const double* v, int n) {
+  return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
+}
+
+void check(int flag, const char* call) {
+  if (flag < 0) {
+    throw std::runtime_error(std::string("CVODE setup call ") + call + " failed with flag " +
+                             std::to_string(flag));
+  }
+}
+
+}  // namespace
+
+SolverFailure::SolverFailure(std::string flag, double t, std::vector<WeightedError> worst,
+                             std::string detail)
+    : std::runtime_error(failureMessage(flag, t, worst, detail)),
+      flag_(std::move(flag)),
+      t_(t),
+      worst_(std::move(worst)),
+      detail_(std::move(detail)) {}
+
+const char* toString(BreakpointPolicy p) {
+  switch (p) {
+    case BreakpointPolicy::ignore: return "ignore";
+    case BreakpointPolicy::stop: return "stop";
+    case BreakpointPolicy::reinit: return "reinit";
+  }
+  return "?";
+}
+
+void validateOptions(const CvodeOptions& o, const HybridOde& model) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("CVODE options: " + what); };
+  if (!(o.rtol > 0) || !std::isfinite(o.rtol)) bad("rtol must be positive and finite");
+  if (o.atol_vec.empty()) {
+    if (!(o.atol > 0) || !std::isfinite(o.atol)) bad("atol must be positive and finite");
+  } else {
+    if (static_cast<int>(o.atol_vec.size()) != model.size()) {
+      bad("atol vector has " + std::to_string(o.atol_vec.size()) + " entries, the model has " +
+          std::to_string(model.size()) + " states");
+    }
+    for (double a : o.atol_vec) {
+      if (!(a > 0) || !std::isfinite(a)) bad("every atol entry must be positive and finite");
+    }
+  }
+  const int qmax = o.method == CvodeMethod::bdf ? 5 : 12;
+  if (o.max_order < 0 || o.max_order > qmax) {
+    bad("max_order must be 0 (default) or 1.." + std::to_string(qmax) + " for this method");
+  }
+  if (o.stald && o.method != CvodeMethod::bdf) bad("stald applies to BDF only");
+  if (o.jacobian == JacobianKind::analytic && !model.hasJacobian()) {
+    bad("analytic Jacobian requested but the model has none");
+  }
+  if (o.linear_solver == LinearSolverKind::klu && o.jacobian != JacobianKind::analytic) {
+    bad("klu needs the analytic Jacobian (CVODE has no sparse difference-quotient Jacobian)");
+  }
+  for (double h : {o.h0, o.hmin, o.hmax}) {
+    if (!(h >= 0) || !std::isfinite(h)) bad("h0, hmin and hmax must be >= 0 and finite");
+  }
+  if (o.hmax > 0 && o.hmin > o.hmax) bad("hmin exceeds hmax");
+  if (o.max_steps <= 0) bad("max_steps must be positive");
+}
+
+struct CvodeIntegrator::Impl {
+  HybridOde& model;
+  CvodeOptions opt;
+  int n;
+  SUNContext ctx = nullptr;
+  void* mem = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  Eigen::MatrixXd J;                    // the model's dense Jacobian
+  std::vector<sunindextype> colptr, rowval;  // fixed CSC pattern (KLU)
+  std::string callback_error;           // exception text or non-finite report from a callback
+  std::string cvode_error;              // CVODE's last error message
+  double t_nonfinite = -std::numeric_limits<double>::infinity();  // last non-finite rhs time
+  double t_start = 0, t_last = 0, wall_s = 0, cpu_s = 0;
+
+  Impl(HybridOde& m, const CvodeOptions& o) : model(m), opt(o), n(m.size()) {}
+  ~Impl() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+  void buildPattern();
+  void setupLinearSolver();
+  void updateRoots();
+  std::vector<WeightedError> worstComponents() const;
+};
+
+namespace {
+
+using Impl = CvodeIntegrator::Impl;
+
+// Model exceptions are fatal (-1) and their message is kept for the SolverFailure. A non-finite
+// derivative is recoverable (+1): CVODE retries with a smaller step, which cures an overflow in a
+// too-long trial step; a persistent NaN ends, after CVODE's bounded retries, in
+// CV_REPTD_RHSFUNC_ERR / CV_FIRST_RHSFUNC_ERR with the report below as detail.
+template <class F>
+int guarded(Impl* d, const char* what, F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    d->callback_error = std::string(what) + " threw: " + e.what();
+  } catch (...) {
+    d->callback_error = std::string(what) + " threw a non-standard exception";
+  }
+  return -1;
+}
+
+extern "C" int cvRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* ud) {
+  auto* d = static_cast<Impl*>(ud);
+  return guarded(d, "rhs", [&] {
+    d->model.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    if (allFinite(N_VGetArrayPointer(ydot), d->n)) return 0;
+    d->t_nonfinite = t;
+    return 1;
+  });
+}
+
+// A NaN in g would loop the Illinois root finder forever (llnl/sundials #258): fatal.
+extern "C" int cvRoots(sunrealtype t, N_Vector y, sunrealtype* g, void* ud) {
+  auto* d = static_cast<Impl*>(ud);
+  return guarded(d, "witnesses", [&] {
+    d->model.witnesses(t, N_VGetArrayPointer(y), g);
+    if (allFinite(g, d->model.numWitnesses())) return 0;
+    d->callback_error = "witness function returned a non-finite value";
+    return -1;
+  });
+}
+
+int evalJacobian(Impl* d, sunrealtype t, N_Vector y) {
+  d->J.setZero();
+  d->model.jacobian(t, N_VGetArrayPointer(y), d->J);
+  if (d->J.allFinite()) return 0;
+  d->callback_error = "jacobian returned a non-finite entry";
+  return 1;
+}
+
+extern "C" int cvJacDense(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* ud, N_Vector,
+                          N_Vector, N_Vector) {
+  auto* d = static_cast<Impl*>(ud);
+  return guarded(d, "jacobian", [&] {
+    const int rc = evalJacobian(d, t, y);
+    if (rc == 0) Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(Jm), d->n, d->n) = d->J;
+    return rc;
+  });
+}
+
+extern "C" int cvJacSparse(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* ud, N_Vector,
+                           N_Vector, N_Vector) {
+  auto* d = static_cast<Impl*>(ud);
+  return guarded(d, "jacobian", [&] {
+    const int rc = evalJacobian(d, t, y);
+    if (rc != 0) return rc;
+    Eigen::MatrixXd rest = d->J;  // what remains after taking the pattern's entries must be zero
+    sunindextype* cp = SUNSparseMatrix_IndexPointers(Jm);
+    sunindextype* rv = SUNSparseMatrix_IndexValues(Jm);
+    sunrealtype* v = SUNSparseMatrix_Data(Jm);
+    std::copy(d->colptr.begin(), d->colptr.end(), cp);
+    std::copy(d->rowval.begin(), d->rowval.end(), rv);
+    for (int j = 0; j < d->n; ++j) {
+      for (sunindextype k = d->colptr[j]; k < d->colptr[j + 1]; ++k) {
+        v[k] = d->J(d->rowval[k], j);
+        rest(d->rowval[k], j) = 0;
+      }
+    }
+    Eigen::Index i, j;
+    if (rest.cwiseAbs().maxCoeff(&i, &j) > 0) {
+      d->callback_error = "jacobian entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                          ") is non-zero outside jacobianPattern()";
+      return -1;
+    }
+    return 0;
+  });
+}
+
+extern "C" void cvErrHandler(int code, const char* module, const char* function, char* msg,
+                             void* ud) {
+  auto* d = static_cast<Impl*>(ud);
+  const std::string text = std::string(module) + "::" + function + ": " + msg;
+  if (code < 0) {
+    d->cvode_error = text;
+  } else {
+    std::fprintf(stderr, "[CVODE warning] %s\n", text.c_str());
+  }
+}
+
+std::string flagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : std::to_string(flag);
+  std::free(name);
+  return s;
+}
+
+}  // namespace
+
+void Impl::buildPattern() {
+  const auto P = model.jacobianPattern();
+  if (P.rows() != n || P.cols() != n) {
+    throw std::invalid_argument("jacobianPattern() must be " + std::to_string(n) + "x" +
+                                std::to_string(n));
+  }
+  colptr.assign(1, 0);
+  rowval.clear();
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      if (P(i, j) || i == j) rowval.push_back(i);  // the diagonal for I - gamma J
+    }
+    colptr.push_back(static_cast<sunindextype>(rowval.size()));
+  }
+}
+
+void Impl::setupLinearSolver() {
+  J.resize(n, n);
+  if (opt.linear_solver == LinearSolverKind::dense) {
+    A = SUNDenseMatrix(n, n, ctx);
+    LS = SUNLinSol_Dense(y, A, ctx);
+  } else {
+    buildPattern();
+    A = SUNSparseMatrix(n, n, static_cast<sunindextype>(rowval.size()), CSC_MAT, ctx);
+    LS = SUNLinSol_KLU(y, A, ctx);
+  }
+  if (!A || !LS) throw std::runtime_error("CVODE: cannot create the linear solver");
+  check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
+  if (opt.jacobian == JacobianKind::analytic) {
+    check(CVodeSetJacFn(mem, opt.linear_solver == LinearSolverKind::dense ? cvJacDense : cvJacSparse),
+          "CVodeSetJacFn");
+  }
+}
+
+void Impl::updateRoots() {
+  const int nr = model.numWitnesses();
+  check(CVodeRootInit(mem, nr, cvRoots), "CVodeRootInit");
+  if (nr > 0) {
+    // RootInit keeps old directions when the count is unchanged: always set them.
+    std::vector<int> dir(nr);
+    for (int i = 0; i < nr; ++i) dir[i] = model.witnessDirection(i);
+    check(CVodeSetRootDirection(mem, dir.data()), "CVodeSetRootDirection");
+    // Restarts on the stop begin with a witness at zero (expected; handled by the mode logic).
+    check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");
+  }
+}
+
+std::vector<WeightedError> Impl::worstComponents() const {
+  N_Vector w = N_VClone(y), e = N_VClone(y);
+  std::vector<WeightedError> all;
+  if (CVodeGetErrWeights(mem, w) == CV_SUCCESS && CVodeGetEstLocalErrors(mem, e) == CV_SUCCESS) {
+    const auto names = model.stateNames();
+    for (int i = 0; i < n; ++i) {
+      const std::string name =
+          i < static_cast<int>(names.size()) ? names[i] : "y[" + std::to_string(i) + "]";
+      all.push_back({name, std::abs(NV_Ith_S(w, i) * NV_Ith_S(e, i))});
+    }
+  }
+  N_VDestroy(w);
+  N_VDestroy(e);
+  const size_t k = std::min<size_t>(5, all.size());
+  std::partial_sort(all.begin(), all.begin() + k, all.end(),
+                    [](const auto& a, const auto& b) { return a.value > b.value; });
+  all.resize(k);
+  return all;
+}
+
+CvodeIntegrator::CvodeIntegrator(HybridOde& model, const CvodeOptions& opt, double t0,
+                                 const Eigen::VectorXd& y0)
+    : impl_(std::make_unique<Impl>(model, opt)) {
+  validateOptions(opt, model);
+  Impl& d = *impl_;
+  if (y0.size() != d.n) {
+    throw std::invalid_argument("initial state has " + std::to_string(y0.size()) +
+                                " entries, the model has " + std::to_string(d.n));
+  }
+  check(SUNContext_Create(nullptr, &d.ctx), "SUNContext_Create");
+  d.y = N_VNew_Serial(d.n, d.ctx);
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.y), d.n) = y0;
+  d.mem = CVodeCreate(opt.method == CvodeMethod::bdf ? CV_BDF : CV_ADAMS, d.ctx);
+  if (!d.mem) throw std::runtime_error("CVodeCreate failed");
+  check(CVodeInit(d.mem, cvRhs, t0, d.y), "CVodeInit");
+  check(CVodeSetUserData(d.mem, &d), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(d.mem, cvErrHandler, &d), "CVodeSetErrHandlerFn");
+  if (opt.atol_vec.empty()) {
+    check(CVodeSStolerances(d.mem, opt.rtol, opt.atol), "CVodeSStolerances");
+  } else {
+    N_Vector a = N_VClone(d.y);
+    std::copy(opt.atol_vec.begin(), opt.atol_vec.end(), N_VGetArrayPointer(a));
+    const int flag = CVodeSVtolerances(d.mem, opt.rtol, a);
+    N_VDestroy(a);
+    check(flag, "CVodeSVtolerances");
+  }
+  if (opt.max_order > 0) check(CVodeSetMaxOrd(d.mem, opt.max_order), "CVodeSetMaxOrd");
+  if (opt.stald) check(CVodeSetStabLimDet(d.mem, SUNTRUE), "CVodeSetStabLimDet");
+  if (opt.h0 > 0) check(CVodeSetInitStep(d.mem, opt.h0), "CVodeSetInitStep");
+  if (opt.hmin > 0) check(CVodeSetMinStep(d.mem, opt.hmin), "CVodeSetMinStep");
+  if (opt.hmax > 0) check(CVodeSetMaxStep(d.mem, opt.hmax), "CVodeSetMaxStep");
+  d.setupLinearSolver();
+  d.updateRoots();
+  d.t_start = d.t_last = t0;
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+void CvodeIntegrator::reinit(double t, const Eigen::VectorXd& y) {
+  Impl& d = *impl_;
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.y), d.n) = y;
+  check(CVodeReInit(d.mem, t, d.y), "CVodeReInit");
+  d.updateRoots();
+  d.t_start = d.t_last = t;
+  d.wall_s = d.cpu_s = 0;
+  steps_since_output_ = 0;
+}
+
+void CvodeIntegrator::setStopTime(double tstop) {
+  check(CVodeSetStopTime(impl_->mem, tstop), "CVodeSetStopTime");
+}
+
+CvodeReturn CvodeIntegrator::step(double tout, double& t, Eigen::VectorXd& y) {
+  Impl& d = *impl_;
+  d.callback_error.clear();
+  d.cvode_error.clear();
+  const long nst_before = numSteps();
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
+  sunrealtype tret = d.t_last;
+  const int flag = CVode(d.mem, tout, d.y, &tret, CV_ONE_STEP);
+  d.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  d.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (flag < 0) {
+    std::string detail = d.callback_error;
+    if (!d.cvode_error.empty()) detail += (detail.empty() ? "" : "; ") + d.cvode_error;
+    throw failure(flagName(flag), detail);
+  }
+  d.t_last = t = tret;
+  y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(d.y), d.n);
+  steps_since_output_ += numSteps() - nst_before;
+  if (flag == CV_ROOT_RETURN) return CvodeReturn::root;
+  if (flag == CV_TSTOP_RETURN) return CvodeReturn::tstop;
+  return CvodeReturn::step;
+}
+
+void CvodeIntegrator::checkWork() const {
+  if (steps_since_output_ > impl_->opt.max_steps) {
+    throw failure("CV_TOO_MUCH_WORK", "more than max_steps = " +
+                                          std::to_string(impl_->opt.max_steps) +
+                                          " internal steps between output times");
+  }
+}
+
+void CvodeIntegrator::interpolate(double t, Eigen::VectorXd& y) const {
+  const Impl& d = *impl_;
+  N_Vector v = N_VClone(d.y);
+  const int flag = CVodeGetDky(d.mem, t, 0, v);
+  y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(v), d.n);
+  N_VDestroy(v);
+  if (flag < 0) throw failure(flagName(flag), "CVodeGetDky outside the last step");
+}
+
+std::vector<int> CvodeIntegrator::rootsFound() const {
+  std::vector<int> r(impl_->model.numWitnesses(), 0);
+  if (!r.empty()) check(CVodeGetRootInfo(impl_->mem, r.data()), "CVodeGetRootInfo");
+  return r;
+}
+
+long CvodeIntegrator::numSteps() const {
+  long nst = 0;
+  CVodeGetNumSteps(impl_->mem, &nst);
+  return nst;
+}
+
+double CvodeIntegrator::currentTime() const {
+  sunrealtype t = impl_->t_last;
+  CVodeGetCurrentTime(impl_->mem, &t);
+  return t;
+}
+
+double CvodeIntegrator::lastStep() const {
+  sunrealtype h = 0;
+  CVodeGetLastStep(impl_->mem, &h);
+  return h;
+}
+
+StatMap CvodeIntegrator::segmentStats() const {
+  const Impl& d = *impl_;
+  void* m = d.mem;
+  long v = 0;
+  StatMap s;
+  auto put = [&](const char* key, int (*get)(void*, long*)) {
+    v = 0;
+    get(m, &v);
+    s[key] = static_cast<double>(v);
+  };
+  put("steps", CVodeGetNumSteps);
+  put("rhs_evals", CVodeGetNumRhsEvals);
+  put("rhs_evals_ls", CVodeGetNumLinRhsEvals);
+  put("jac_evals", CVodeGetNumJacEvals);
+  put("lin_setups", CVodeGetNumLinSolvSetups);
+  put("err_test_fails", CVodeGetNumErrTestFails);
+  put("nonlin_iters", CVodeGetNumNonlinSolvIters);
+  put("nonlin_conv_fails", CVodeGetNumNonlinSolvConvFails);
+  put("root_evals", CVodeGetNumGEvals);
+  put("stab_lim_order_reductions", CVodeGetNumStabLimOrderReds);
+  int q = 0;
+  CVodeGetLastOrder(m, &q);
+  s["last_order"] = q;
+  sunrealtype h = 0, h0 = 0;
+  CVodeGetLastStep(m, &h);
+  CVodeGetActualInitStep(m, &h0);
+  s["last_step"] = h;
+  s["initial_step"] = h0;
+  s["t_start"] = d.t_start;
+  s["t_end"] = d.t_last;
+  s["wall_time_s"] = d.wall_s;
+  s["cpu_time_s"] = d.cpu_s;
+  return s;
+}
+
+SolverFailure CvodeIntegrator::failure(const std::string& flag, const std::string& detail) const {
+  return failure(flag, detail, currentTime());
+}
+
+SolverFailure CvodeIntegrator::failure(const std::string& flag, const std::string& detail,
+                                       double t) const {
+  std::string d = detail;
+  if (impl_->t_nonfinite >= currentTime()) {
+    std::ostringstream os;
+    os.precision(17);
+    os << (d.empty() ? "" : "; ") << "rhs returned non-finite derivatives at t = "
+       << impl_->t_nonfinite << " (treated as recoverable: CVODE cut the step)";
+    d += os.str();
+  }
+  return SolverFailure(flag, t, impl_->worstComponents(), d);
+}
+
+}  // namespace lvsim
