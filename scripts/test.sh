@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=build; extra=()
-if [ "${1:-}" = "--sanitize" ]; then dir=build-asan; extra=(-DLVSIM_SANITIZE=ON -DLVSIM_BENCH=OFF -DCMAKE_BUILD_TYPE=Debug); fi
+if [ "${1:-}" = "--sanitize" ]; then dir=build-asan; extra=(-DLVSIM_SANITIZE=ON -DLVSIM_BENCH=OFF); fi
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${extra[@]}" > /dev/null
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"
