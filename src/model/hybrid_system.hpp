@@ -46,6 +46,11 @@ class HybridOde {
   // switch again (y updated) and return true. Called repeatedly until false (bounded by caller).
   virtual bool checkModeExit(double /*t*/, Eigen::VectorXd& /*y*/, EventRecord& /*ev*/) { return false; }
 
+  // Called by the fixed-step RKG path after every step under its `clamp1967` rule only: the
+  // model's literal 1967 clamp (|beta| > beta_max -> beta = s beta_max, beta' = 0). Returns true
+  // if y was changed. No other integrator calls it.
+  virtual bool postStep(double /*t*/, Eigen::VectorXd& /*y*/) { return false; }
+
   virtual int mode() const { return 0; }
   virtual void setMode(int /*mode*/) {}
 

@@ -1,0 +1,404 @@
+#include "solvers/rkg.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace lvsim {
+
+namespace {
+
+// Gill (1951) in Romanelli's notation (Ralston & Wilf 1960), with s = sqrt(1/2):
+//   k_j = h f(t_j, y_{j-1});  r_j = a_j (k_j - b_j q_{j-1});  y_j = y_{j-1} + r_j;
+//   q_j = q_{j-1} + 3 [y_j - y_{j-1}] - c_j k_j,
+// a = (1/2, 1 - s, 1 + s, 1/6), b = (2, 1, 1, 2), c = (1/2, 1 - s, 1 + s, 1/2),
+// t_j = t, t + h/2, t + h/2, t + h. In exact arithmetic q_4 = 0 whatever q_0; in floating point
+// q_4 = 3 x (the rounding of the four y additions), and q_0 enters y_4 as -q_0/3, so carrying q to
+// the next step removes it. [.] is the increment actually stored (Gill's point): the IBM SSP
+// RKGS uses r_j there instead, which compensates nothing in binary arithmetic.
+const double kS = std::sqrt(0.5);
+const double kGillA[4] = {0.5, 1.0 - kS, 1.0 + kS, 1.0 / 6.0};
+const double kGillB[4] = {2.0, 1.0, 1.0, 2.0};
+const double kGillC[4] = {0.5, 1.0 - kS, 1.0 + kS, 0.5};
+
+// The same method as a Butcher tableau (Hipparchus GillIntegrator).
+const double kA21 = 0.5;
+const double kA31 = (std::sqrt(2.0) - 1.0) / 2.0, kA32 = (2.0 - std::sqrt(2.0)) / 2.0;
+const double kA42 = -std::sqrt(2.0) / 2.0, kA43 = (2.0 + std::sqrt(2.0)) / 2.0;
+const double kB1 = 1.0 / 6.0, kB2 = (2.0 - std::sqrt(2.0)) / 6.0;
+const double kB3 = (2.0 + std::sqrt(2.0)) / 6.0, kB4 = 1.0 / 6.0;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+StopRule parseStopRule(const std::string& name) {
+  if (name == "held") return StopRule::held;
+  if (name == "located") return StopRule::located;
+  if (name == "clamp1967" || name == "1967-clamp") return StopRule::clamp1967;
+  throw std::invalid_argument("unknown RKG stop rule '" + name +
+                              "' (expected held, located or clamp1967)");
+}
+
+std::string toString(StopRule rule) {
+  switch (rule) {
+    case StopRule::held: return "held";
+    case StopRule::located: return "located";
+    case StopRule::clamp1967: return "clamp1967";
+  }
+  return "?";
+}
+
+std::string toString(RkgForm form) { return form == RkgForm::gill ? "gill" : "butcher"; }
+
+RkgStepper::RkgStepper(int n, RkgForm form) : form_(form) {
+  if (n <= 0) throw std::invalid_argument("RKG: state size must be positive, got " + std::to_string(n));
+  q_ = Eigen::VectorXd::Zero(n);
+  k_.resize(n);
+  if (form_ == RkgForm::butcher) {
+    k1_.resize(n);
+    k2_.resize(n);
+    k3_.resize(n);
+    yt_.resize(n);
+  }
+}
+
+void RkgStepper::setRegisterQ(const Eigen::VectorXd& q) {
+  if (q.size() != q_.size()) throw std::invalid_argument("RKG: register size mismatch");
+  q_ = q;
+}
+
+void RkgStepper::step(const RkgRhs& f, double t, double h, Eigen::VectorXd& y,
+                      bool end_on_breakpoint) {
+  if (y.size() != q_.size()) throw std::invalid_argument("RKG: state size mismatch");
+  const double t_last =
+      end_on_breakpoint ? std::nextafter(t + h, -std::numeric_limits<double>::infinity()) : t + h;
+  if (form_ == RkgForm::gill) {
+    stepGill(f, t, h, y, t_last);
+  } else {
+    stepButcher(f, t, h, y, t_last);
+  }
+  rhs_evals_ += 4;
+}
+
+void RkgStepper::stepGill(const RkgRhs& f, double t, double h, Eigen::VectorXd& y, double t_last) {
+  const double tj[4] = {t, t + 0.5 * h, t + 0.5 * h, t_last};
+  const Eigen::Index n = y.size();
+  for (int j = 0; j < 4; ++j) {
+    f(tj[j], y.data(), k_.data());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double k = h * k_(i);
+      const double y_old = y(i);
+      y(i) = y_old + kGillA[j] * (k - kGillB[j] * q_(i));
+      const double r_stored = y(i) - y_old;  // exact when |increment| <= |y| (Sterbenz)
+      q_(i) += 3.0 * r_stored - kGillC[j] * k;
+    }
+  }
+}
+
+void RkgStepper::stepButcher(const RkgRhs& f, double t, double h, Eigen::VectorXd& y,
+                             double t_last) {
+  f(t, y.data(), k1_.data());
+  yt_ = y + h * kA21 * k1_;
+  f(t + 0.5 * h, yt_.data(), k2_.data());
+  yt_ = y + h * (kA31 * k1_ + kA32 * k2_);
+  f(t + 0.5 * h, yt_.data(), k3_.data());
+  yt_ = y + h * (kA42 * k2_ + kA43 * k3_);
+  f(t_last, yt_.data(), k_.data());
+  y += h * (kB1 * k1_ + kB2 * k2_ + kB3 * k3_ + kB4 * k_);
+}
+
+namespace {
+
+bool crossed(double g0, double g1, int direction) {
+  const bool rising = g0 < 0 && g1 >= 0, falling = g0 > 0 && g1 <= 0;
+  return direction > 0 ? rising : direction < 0 ? falling : (rising || falling);
+}
+
+// One run of the driver: the step loop, witness handling and bookkeeping.
+class RkgRun {
+ public:
+  RkgRun(HybridOde& model, const RkgOptions& opt, const RkgSampleFn& on_sample,
+         const RkgEventFn& on_event)
+      : model_(model), opt_(opt), on_sample_(on_sample), on_event_(on_event),
+        stepper_(model.size(), opt.form),
+        f_([&model](double t, const double* y, double* yd) { model.rhs(t, y, yd); }) {}
+
+  StatMap run(double t0, Eigen::VectorXd& y);
+
+ private:
+  struct Candidate {
+    int witness;
+    int direction;
+    double tau;  // time into the step
+  };
+
+  double gridTime(long n) const { return t0_ + static_cast<double>(n) * opt_.dt; }
+  void checkOptions(double t0, const Eigen::VectorXd& y) const;
+  void sample(double t, const Eigen::VectorXd& y, int mode, bool is_event) {
+    if (on_sample_) on_sample_(t, y, mode, is_event);
+  }
+  Eigen::VectorXd witnessValues(double t, const Eigen::VectorXd& y);
+  std::vector<Candidate> crossings(const Eigen::VectorXd& g0, const Eigen::VectorXd& g1, double h);
+  double locate(const Candidate& c, double t, double h, const Eigen::VectorXd& y0,
+                const Eigen::VectorXd& q0, double g0, Eigen::VectorXd& y, Eigen::VectorXd& q);
+  double stepWithEvents(double t, double target, bool on_breakpoint, Eigen::VectorXd& y);
+  bool handle(double t, Eigen::VectorXd& y, int witness, int direction);
+  void settle(double t, Eigen::VectorXd& y);
+  void record(EventRecord& ev, double t, int mode_before, const Eigen::VectorXd& y_before,
+              const Eigen::VectorXd& y);
+  void checkFinite(double t, const Eigen::VectorXd& y) const;
+
+  HybridOde& model_;
+  const RkgOptions& opt_;
+  const RkgSampleFn& on_sample_;
+  const RkgEventFn& on_event_;
+  RkgStepper stepper_;
+  RkgRhs f_;
+  double t0_ = 0, min_step_ = 0;
+  StatMap stats_;
+};
+
+void RkgRun::checkOptions(double t0, const Eigen::VectorXd& y) const {
+  if (!(std::isfinite(opt_.dt) && opt_.dt > 0))
+    throw std::invalid_argument("RKG: dt must be finite and > 0, got " + num(opt_.dt));
+  if (!(std::isfinite(opt_.t_end) && std::isfinite(t0) && opt_.t_end > t0))
+    throw std::invalid_argument("RKG: t_end (" + num(opt_.t_end) + ") must be finite and > t0 (" +
+                                num(t0) + ")");
+  if (y.size() != model_.size())
+    throw std::invalid_argument("RKG: state has " + std::to_string(y.size()) +
+                                " entries, model has " + std::to_string(model_.size()));
+  if (!y.allFinite()) throw std::invalid_argument("RKG: initial state is not finite");
+  if (opt_.output_every < 1)
+    throw std::invalid_argument("RKG: output_every must be >= 1, got " +
+                                std::to_string(opt_.output_every));
+  if (opt_.output_dt < 0 || !std::isfinite(opt_.output_dt))
+    throw std::invalid_argument("RKG: output_dt must be finite and >= 0, got " + num(opt_.output_dt));
+  if (opt_.output_dt > 0) {
+    const double m = std::round(opt_.output_dt / opt_.dt);
+    if (m < 1 || std::abs(m * opt_.dt - opt_.output_dt) > 1e-9 * opt_.output_dt)
+      throw std::invalid_argument("RKG: output_dt (" + num(opt_.output_dt) +
+                                  ") is not a multiple of dt (" + num(opt_.dt) + ")");
+  }
+  if (opt_.max_transitions_per_instant < 1 || opt_.locate_max_iter < 1 ||
+      !(opt_.locate_rtol > 0 && opt_.locate_rtol < 1))
+    throw std::invalid_argument(
+        "RKG: max_transitions_per_instant and locate_max_iter must be >= 1, locate_rtol in (0, 1)");
+}
+
+void RkgRun::checkFinite(double t, const Eigen::VectorXd& y) const {
+  if (y.allFinite()) return;
+  const auto names = model_.stateNames();
+  for (Eigen::Index i = 0; i < y.size(); ++i)
+    if (!std::isfinite(y(i)))
+      throw std::runtime_error("RKG: state " +
+                               (i < static_cast<Eigen::Index>(names.size()) ? names[i]
+                                                                           : std::to_string(i)) +
+                               " is not finite at t = " + num(t));
+}
+
+Eigen::VectorXd RkgRun::witnessValues(double t, const Eigen::VectorXd& y) {
+  Eigen::VectorXd g(model_.numWitnesses());
+  if (g.size() > 0) {
+    model_.witnesses(t, y.data(), g.data());
+    stats_["witness_evals"] += 1;
+  }
+  return g;
+}
+
+// Crossed witnesses, earliest first by linear interpolation of g over the step.
+std::vector<RkgRun::Candidate> RkgRun::crossings(const Eigen::VectorXd& g0,
+                                                 const Eigen::VectorXd& g1, double h) {
+  std::vector<Candidate> out;
+  for (Eigen::Index i = 0; i < g0.size(); ++i) {
+    const int dir = model_.witnessDirection(static_cast<int>(i));
+    if (!crossed(g0(i), g1(i), dir)) continue;
+    out.push_back({static_cast<int>(i), g1(i) > g0(i) ? 1 : -1, h * g0(i) / (g0(i) - g1(i))});
+  }
+  std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.tau < b.tau; });
+  return out;
+}
+
+// Illinois iteration on phi(tau) = g_i(t + tau, y(tau)), y(tau) one RKG step of length tau from
+// the step start. Returns tau on the post-crossing side of the root; y, q hold its state.
+double RkgRun::locate(const Candidate& c, double t, double h, const Eigen::VectorXd& y0,
+                      const Eigen::VectorXd& q0, double g0, Eigen::VectorXd& y,
+                      Eigen::VectorXd& q) {
+  const double sigma = g0 > 0 ? 1.0 : -1.0;  // pre-crossing sign
+  double a = 0, fa = g0, b = h, fb = witnessValues(t + h, y)(c.witness);
+  const double tol = std::max(opt_.locate_rtol * h, 4 * std::numeric_limits<double>::epsilon() *
+                                                        std::abs(t + h));
+  int side = 0;
+  Eigen::VectorXd yc;
+  for (int it = 0; it < opt_.locate_max_iter && b - a > tol && fb != 0; ++it) {
+    double tau = b - fb * (b - a) / (fb - fa);
+    if (!(tau > a && tau < b)) tau = 0.5 * (a + b);
+    yc = y0;
+    stepper_.setRegisterQ(q0);
+    stepper_.step(f_, t, tau, yc);
+    stats_["locate_steps"] += 1;
+    const double gc = witnessValues(t + tau, yc)(c.witness);
+    if (gc * sigma <= 0) {  // post side: the new upper end
+      b = tau;
+      fb = gc;
+      y = yc;
+      q = stepper_.registerQ();
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    } else {
+      a = tau;
+      fa = gc;
+      if (side == -1) fb *= 0.5;
+      side = -1;
+    }
+  }
+  stepper_.setRegisterQ(q);
+  return b;
+}
+
+// Fills the generic fields of an event record around the model's own.
+void RkgRun::record(EventRecord& ev, double t, int mode_before, const Eigen::VectorXd& y_before,
+                    const Eigen::VectorXd& y) {
+  ev.t = t;
+  ev.mode_before = mode_before;
+  ev.mode_after = model_.mode();
+  ev.y_before = y_before;
+  ev.y_after = y;
+  stats_["events"] += 1;
+  stepper_.resetRegister();  // the register's rounding estimate belongs to the old y
+  sample(t, y, ev.mode_after, true);
+  if (on_event_) on_event_(ev);
+}
+
+// handleWitness, then checkModeExit until it settles. Returns whether an event happened.
+bool RkgRun::handle(double t, Eigen::VectorXd& y, int witness, int direction) {
+  EventRecord ev;
+  ev.witness = witness;
+  ev.direction = direction;
+  const int mode0 = model_.mode();
+  Eigen::VectorXd y_before = y;
+  if (!model_.handleWitness(t, y, witness, direction, ev)) return false;
+  sample(t, y_before, mode0, true);
+  record(ev, t, mode0, y_before, y);
+  settle(t, y);
+  return true;
+}
+
+// checkModeExit until the mode settles; the chain of one instant is capped (Zeno guard).
+void RkgRun::settle(double t, Eigen::VectorXd& y) {
+  for (int n = 1;; ++n) {
+    EventRecord ev;
+    const int mode_before = model_.mode();
+    const Eigen::VectorXd y_before = y;
+    if (!model_.checkModeExit(t, y, ev)) return;
+    if (n >= opt_.max_transitions_per_instant)
+      throw std::runtime_error("RKG: more than " + std::to_string(opt_.max_transitions_per_instant) +
+                               " mode transitions at t = " + num(t) + " (chatter)");
+    record(ev, t, mode_before, y_before, y);
+  }
+}
+
+// One step from t towards target, possibly shortened onto a located event. Returns the time
+// reached; y holds the state there, events handled.
+double RkgRun::stepWithEvents(double t, double target, bool on_breakpoint, Eigen::VectorXd& y) {
+  const Eigen::VectorXd g0 = witnessValues(t, y);
+  const Eigen::VectorXd y0 = y, q0 = stepper_.registerQ();
+  const double h = target - t;
+  stepper_.step(f_, t, h, y, on_breakpoint);
+  stats_["steps"] += 1;
+  double t_new = target;
+  if (opt_.rule == StopRule::clamp1967 && model_.postStep(t_new, y)) {
+    stats_["post_step_changes"] += 1;
+    stepper_.resetRegister();
+  }
+  checkFinite(t_new, y);
+  const std::vector<Candidate> cands = crossings(g0, witnessValues(t_new, y), h);
+  if (cands.empty()) return t_new;
+  if (opt_.rule == StopRule::located) {
+    Eigen::VectorXd y_best = y, q_best = stepper_.registerQ(), y_c, q_c;
+    const Eigen::VectorXd y_full = y, q_full = q_best;
+    const Candidate* best = nullptr;
+    double tau_best = h;
+    for (const Candidate& c : cands) {
+      y_c = y_full;
+      q_c = q_full;
+      const double tau = locate(c, t, h, y0, q0, g0(c.witness), y_c, q_c);
+      if (!best || tau < tau_best) {
+        best = &c;
+        tau_best = tau;
+        y_best = y_c;
+        q_best = q_c;
+      }
+    }
+    y = y_best;
+    stepper_.setRegisterQ(q_best);
+    t_new = (t + tau_best >= target - min_step_) ? target : t + tau_best;
+    handle(t_new, y, best->witness, best->direction);
+    return t_new;
+  }
+  for (const Candidate& c : cands)
+    if (handle(t_new, y, c.witness, c.direction)) break;
+  return t_new;
+}
+
+StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
+  checkOptions(t0, y);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
+  t0_ = t0;
+  min_step_ = 1e-10 * opt_.dt;
+  const long every = opt_.output_dt > 0 ? std::lround(opt_.output_dt / opt_.dt) : opt_.output_every;
+  for (const char* key : {"steps", "rhs_evals", "events", "breakpoints", "locate_steps",
+                          "witness_evals", "post_step_changes"})
+    stats_[key] = 0;
+  double t = t0;
+  sample(t, y, model_.mode(), false);
+  settle(t, y);  // the initial mode may already be left at t0
+  long n = 0;  // index of the last grid point reached
+  while (t < opt_.t_end) {
+    double t_grid = std::min(gridTime(n + 1), opt_.t_end);
+    if (opt_.t_end - t_grid < min_step_) t_grid = opt_.t_end;
+    double target = t_grid;
+    bool on_bp = false;
+    for (double bp : model_.breakpoints(t, t_grid)) {
+      if (bp <= t + min_step_) continue;
+      on_bp = true;
+      if (bp < t_grid - min_step_) target = bp;
+      else target = t_grid = bp;  // a breakpoint within rounding of the grid replaces it
+      break;
+    }
+    t = stepWithEvents(t, target, on_bp, y);
+    if (on_bp && t == target) stats_["breakpoints"] += 1;
+    if (t == t_grid) {
+      ++n;
+      if (n % every == 0 || t >= opt_.t_end) sample(t, y, model_.mode(), false);
+    }
+  }
+  stats_["rhs_evals"] = static_cast<double>(stepper_.rhsEvals());
+  stats_["dt"] = opt_.dt;
+  stats_["t_start"] = t0;
+  stats_["t_end"] = t;
+  stats_["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  stats_["cpu_time_s"] = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  return stats_;
+}
+
+}  // namespace
+
+StatMap runRkg(HybridOde& model, double t0, Eigen::VectorXd& y, const RkgOptions& opt,
+               const RkgSampleFn& on_sample, const RkgEventFn& on_event) {
+  RkgRun run(model, opt, on_sample, on_event);
+  return run.run(t0, y);
+}
+
+}  // namespace lvsim
