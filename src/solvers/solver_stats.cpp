@@ -3,7 +3,7 @@
 namespace lvsim {
 
 bool isLastValueStat(const std::string& key) {
-  return key.rfind("last_", 0) == 0 || key.rfind("current_", 0) == 0 || key == "t_start" ||
+  return key.rfind("last_", 0) == 0 || key.rfind("current_", 0) == 0 || key == "t_start" || key == "dt" ||
          key == "t_end" || key == "initial_step";
 }
 
