@@ -1,0 +1,230 @@
+#pragma once
+// The pitch-plane closed-loop vehicle as a hybrid ODE (seed Section 2; equations-notes §3, §5, §6,
+// E8, E9, E18, E22, E26): the 9-DOF mechanics, the Option 1/2 control filters, the a2/s integrator
+// z_I, the actuator A(s), the gimbal stop (free / held on either stop) and the optional nonlinear
+// rigid-body aerodynamics with its 2 deg switch.
+//
+// State layout y (index: name, unit):
+//   0..8    q  = beta [rad], Y [m], phi [rad], eta_1..3 [m], Ys_1..3 [m]
+//   9..17   q' = the rates of the same, [rad/s] or [m/s]
+//   then, in this order (each section's companion states z_k carry [input unit] s^k):
+//   Option 1: F_N (input a0 phi_i + a2 z_I + a1 F_rg r_i, rad), F_rg (input r_i, rad/s), F_a (input
+//             y''(x_a), m/s^2);
+//   Option 2: F_pg (input phi_i, rad), F_rg (input r_i, rad/s), F_a (input y''(x_a), m/s^2);
+//   z_I [rad s] (only with use_integral); actuator A(s) (4 states, input beta_c, rad; only if on).
+// stateNames()/stateUnits() list them. Discrete state: mode() = stopSide(gimbal) + 3 * (nonlinear
+// aero regime active), so it equals the GimbalMode value whenever the aero is linear.
+//
+// Not thread-safe: the interpolated coefficients of the last time are cached.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/cascade.hpp"
+#include "model/filters.hpp"
+#include "model/gain_schedule.hpp"
+#include "model/hybrid_system.hpp"
+#include "model/table.hpp"
+
+namespace lvsim {
+
+// Section 2 coefficients (and optionally the cascade K/C/Q sets) versus flight time. Values are
+// flattened at construction so interpolation allocates nothing; outside the knots the end node holds.
+class CoefficientTable {
+ public:
+  // Throws std::invalid_argument on a size mismatch, no node, times not strictly increasing or a
+  // non-finite coefficient (naming the field and the node).
+  CoefficientTable(std::vector<double> times, std::vector<Section2> nodes, Interp interp = Interp::Linear);
+
+  // The RKG `tables` mode: cascade sets per node (free and locked), interpolated the same way.
+  void setCascadeTables(std::vector<CascadeCoefficients> free_sets, std::vector<CascadeCoefficients> locked_sets);
+  void computeCascadeTables();  // computeCascade at every node (what the 1967 Data Program did)
+  bool hasCascadeTables() const { return !cascade_free_.empty(); }
+
+  void evaluate(double t, Section2& out) const;  // out.t = t
+  void evaluateCascade(double t, bool locked, CascadeCoefficients& out) const;  // needs the tables
+  const std::vector<double>& breakpoints() const { return times_; }
+  const std::vector<Section2>& nodes() const { return nodes_; }
+  Interp interp() const { return interp_; }
+
+ private:
+  struct Flat {  // values(field, node) and spline second derivatives, fields major
+    int nfield = 0;
+    std::vector<double> v, d2;
+  };
+  Flat flatten(const std::vector<std::vector<double>>& per_node) const;
+  void interpolate(const Flat& f, double t, double* out) const;
+
+  std::vector<double> times_;
+  std::vector<Section2> nodes_;
+  Interp interp_;
+  Flat section2_, cascade_free_flat_, cascade_locked_flat_;
+  std::vector<CascadeCoefficients> cascade_free_, cascade_locked_;
+};
+
+enum class ControlOption { One = 1, Two = 2 };
+
+struct ControlConfig {
+  ControlOption option = ControlOption::One;
+  NotchOption notch = NotchOption::A;  // F_N (Option 1 only)
+  FilterConstants filters;
+  GainSchedule gains{GainScheduleParams{}};
+  bool use_integral = false;           // a2/s as the state z_I (E9); a2 from the schedule
+  bool option2_printed_form = false;   // E8: g3 Y' + g4 Y'' instead of g3 Y + g4 Y'
+  bool actuator = true;                // false: beta_A = beta_c
+};
+
+enum class ImpactLaw { Seed, Momentum };
+enum class StopRule { Event, Clamp1967 };  // Clamp1967: free equations + postStep clamp (RKG study)
+
+struct StopConfig {
+  bool enabled = true;
+  double beta_max = 5.15 * M_PI / 180.0;  // rad
+  ImpactLaw impact = ImpactLaw::Seed;
+  double release_eps = 0.0;  // release when s beta''_free < -eps (rad/s^2, >= 0)
+  StopRule rule = StopRule::Event;
+};
+
+// Nonlinear rigid-body aero (E26) at (t, alpha): normal-force coefficient and centre of pressure
+// with their alpha-derivatives (for the Jacobian).
+struct NonlinearAero {
+  double C_N = 0, dC_N = 0;    // 1, 1/rad
+  double x_cp = 0, dx_cp = 0;  // m, m/rad
+};
+using NonlinearAeroFn = std::function<NonlinearAero(double t, double alpha)>;
+
+// C_N(t, alpha) and x_cp(t, alpha) on a grid, bilinear. If the alpha grid starts at >= 0 the table
+// is extended by symmetry of the body of revolution: C_N odd, x_cp even in alpha. Ends held.
+class AeroTable2D {
+ public:
+  // C_N, x_cp: rows = times, columns = alphas. Throws std::invalid_argument on bad sizes, a grid
+  // not strictly increasing or a non-finite value.
+  AeroTable2D(std::vector<double> t, std::vector<double> alpha, Eigen::MatrixXd C_N, Eigen::MatrixXd x_cp);
+  NonlinearAero operator()(double t, double alpha) const;
+
+ private:
+  std::vector<double> t_, alpha_;
+  Eigen::MatrixXd C_N_, x_cp_;
+};
+
+struct AeroConfig {
+  bool nonlinear = false;
+  NonlinearAeroFn table;                      // required when nonlinear
+  double alpha_up = 2.0 * M_PI / 180.0;       // linear -> table when |alpha| rises through this
+  double alpha_down = 1.9 * M_PI / 180.0;     // table -> linear when |alpha| falls through this
+  double v_floor = 1.0;                       // m/s, floor of V in alpha = phi - Y'/V + alpha_w
+};
+
+enum class AccelMethod { LU, CascadeExact, CascadeTables };
+
+struct ClosedLoopOptions {
+  AccelMethod accel = AccelMethod::LU;
+  bool coefficient_breaks = true;  // table knots in breakpoints()
+  bool wind_breaks = true;         // alpha_w knots in breakpoints()
+};
+
+// Everything the writer wants at (t, y); values() is aligned with outputNames()/outputUnits().
+struct Outputs {
+  double t = 0;
+  Eigen::VectorXd y;
+  double alpha = 0, alpha_w = 0, beta_c = 0, beta_A = 0, q_alpha = 0, BM_x = 0, accel = 0;
+  double phi_i = 0, r_i = 0, beta_dd_free = 0;
+  int gimbal_mode = 0;
+  Eigen::VectorXd values() const;
+};
+
+struct Linearization {
+  Eigen::MatrixXd J;
+  Eigen::VectorXd b;                // ydot = J y + b in the current mode at this t
+  Eigen::VectorXcd eigenvalues;
+  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-12 max|lambda|
+};
+
+class ClosedLoopVehicle : public HybridOde {
+ public:
+  // Throws std::invalid_argument on inconsistent configuration (missing aero table, negative eps,
+  // printed Option 2 form without actuator (an algebraic loop), tables mode without cascade tables).
+  ClosedLoopVehicle(CoefficientTable coefficients, ControlConfig control, StopConfig stop, AeroConfig aero,
+                    Table1D alpha_w, ClosedLoopOptions options = {});
+
+  int size() const override { return n_; }
+  void rhs(double t, const double* y, double* ydot) override;
+  bool hasJacobian() const override { return true; }
+  void jacobian(double t, const double* y, Eigen::MatrixXd& J) override;
+
+  int numWitnesses() const override;
+  void witnesses(double t, const double* y, double* g) override;
+  int witnessDirection(int i) const override;
+  bool handleWitness(double t, Eigen::VectorXd& y, int i, int direction, EventRecord& ev) override;
+  bool checkModeExit(double t, Eigen::VectorXd& y, EventRecord& ev) override;
+  bool postStep(double t, Eigen::VectorXd& y) override;
+
+  int mode() const override { return stopSide(gimbal_) + (aero_table_active_ ? 3 : 0); }
+  void setMode(int mode) override;
+  GimbalMode gimbalMode() const { return gimbal_; }
+  bool aeroTableActive() const { return aero_table_active_; }
+
+  std::vector<double> breakpoints(double t0, double t1) const override;
+  std::vector<std::string> stateNames() const override;
+  std::vector<std::string> stateUnits() const;
+
+  // First index of each block in y (-1 if absent).
+  struct Layout {
+    int q = 0, qd = kDof, pos = -1, rate = -1, accel = -1, z_I = -1, actuator = -1;
+    int n_pos = 0, n_rate = 0, n_accel = 0, n_actuator = 0;
+  };
+  const Layout& layout() const { return lay_; }
+
+  Outputs outputs(double t, const double* y);
+  std::vector<std::string> outputNames() const;  // aligned with Outputs::values()
+  std::vector<std::string> outputUnits() const;
+
+  // Free gimbal acceleration with beta held at the stop of side s (beta' = 0), the release test.
+  double freeGimbalAcceleration(double t, const double* y, int s);
+  Linearization linearize(double t, const double* y);
+
+ private:
+  struct Signals {
+    double alpha = 0, alpha_w = 0, beta_c = 0, beta_A = 0, phi_i = 0, r_i = 0, accel = 0, bm = 0;
+    Vec9 qdd = Vec9::Zero();
+  };
+  // The affine part of the evaluation: the real one (wind, stop angle, aero at alpha) or, for the
+  // Jacobian, the tangent map (all constants zero, aero replaced by its slopes at the point).
+  struct Affine {
+    bool tangent = false;
+    double alpha_w = 0, beta_max = 0, dAero_Y = 0, dAero_phi = 0;
+  };
+  void updateCoefficients(double t);
+  Affine realAffine(double t) const;
+  RigidAero rigidAero(double t, double alpha, const Affine& a) const;
+  Vec9 accelerations(const Vec9& q, const Vec9& qd, double beta_A, double alpha, const RigidAero& aero,
+                     GimbalMode mode, double beta_max);
+  void evaluate(double t, const double* y, GimbalMode mode, const Affine& a, Signals& s, double* ydot);
+  void contact(double t, Eigen::VectorXd& y, int s, EventRecord& ev);
+  void release(double t, Eigen::VectorXd& y, EventRecord& ev);
+  double absAlpha(double t, const double* y);
+
+  CoefficientTable table_;
+  ControlConfig control_;
+  StopConfig stop_;
+  AeroConfig aero_;
+  Table1D alpha_w_;
+  ClosedLoopOptions options_;
+  LinearBlock pos_, rate_, accel_, actuator_;  // pos_ = F_N (Option 1) or F_pg (Option 2)
+  std::vector<int> pos_orders_, rate_orders_, accel_orders_;
+  Layout lay_;
+  int n_ = 0;
+  GimbalMode gimbal_ = GimbalMode::Free;
+  bool aero_table_active_ = false;
+  // Cache of the coefficients at cache_t_.
+  double cache_t_;
+  Section2 c_;
+  CascadeCoefficients k_free_, k_locked_;
+  Eigen::VectorXd work_;
+};
+
+// Exact solution of y' = J y + b from y(0) = y0 at time t (augmented matrix exponential).
+Eigen::VectorXd affineSolution(const Eigen::MatrixXd& J, const Eigen::VectorXd& b, const Eigen::VectorXd& y0,
+                               double t);
+
+}  // namespace lvsim
