@@ -50,10 +50,6 @@ class HybridOde {
   // Immediately after a switch: does the new mode's exit condition already hold at t? If so,
   // switch again (y updated) and return true. Called repeatedly until false (bounded by caller).
   virtual bool checkModeExit(double /*t*/, Eigen::VectorXd& /*y*/, EventRecord& /*ev*/) { return false; }
-  // After each accepted fixed step (RKG only): a per-step state correction such as the 1967 gimbal
-  // clamp. Returns true if y was changed.
-  virtual bool postStep(double /*t*/, Eigen::VectorXd& /*y*/) { return false; }
-
   // Called by the fixed-step RKG path after every step under its `clamp1967` rule only: the
   // model's literal 1967 clamp (|beta| > beta_max -> beta = s beta_max, beta' = 0). Returns true
   // if y was changed. No other integrator calls it.
