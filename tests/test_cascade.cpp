@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "model/cascade.hpp"
+#include "support/accuracy.hpp"
 #include "support/random_point.hpp"
 
 using namespace lvsim;
@@ -10,13 +11,6 @@ namespace {
 
 constexpr double kBetaMax = 5.15 * M_PI / 180.0;
 
-// Componentwise forward-error scale of a backward-stable solve (Higham, Accuracy and Stability,
-// Thm 7.4): (|M^-1| (|M| |a| + |f|))_i. M mixes units (rad, m), so its normwise condition (up to
-// 1e7 here) says little; measured against a long-double solve both the LU and the cascade stay
-// below 1e-14 of this scale, so 1e-12 allows the cascade's ~100 operations with margin.
-Vec9 solutionScale(const MassSystem& s, const Vec9& a) {
-  return s.M.inverse().cwiseAbs() * (s.M.cwiseAbs() * a.cwiseAbs() + s.f.cwiseAbs());
-}
 
 void expectCascadeEqualsLU(const PhysicalPoint& p, Variant variant, GimbalMode mode, std::mt19937_64& rng) {
   const Section2 c = computeSection2(p, variant);
@@ -28,7 +22,7 @@ void expectCascadeEqualsLU(const PhysicalPoint& p, Variant variant, GimbalMode m
   const MassSystem sys = assembleMassSystem(c, q, qd, beta_A, alpha, aero, mode, kBetaMax);
   const Vec9 a_lu = solveAccelerations(sys);
   const Vec9 a_cas = cascadeAccelerations(k, c, q, qd, beta_A, alpha, aero, mode, kBetaMax);
-  const Vec9 scale = solutionScale(sys, a_lu);
+  const Vec9 scale = test::solutionScale(sys, a_lu);
   for (int i = 0; i < kDof; ++i)
     ASSERT_LE(std::abs(a_cas(i) - a_lu(i)), 1e-12 * scale(i)) << "dof " << i << " t " << p.t << " cond(A_se) " << k.cond_A_se;
   const Sensors s1 = sensorSignals(c, q, qd, a_lu, alpha), s2 = cascadeSensors(k, c, q, qd, a_lu, alpha);

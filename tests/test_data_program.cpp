@@ -6,6 +6,7 @@
 
 #include "io/vehicle_toml.hpp"
 #include "model/data_program.hpp"
+#include "support/accuracy.hpp"
 #include "support/random_point.hpp"
 
 using namespace lvsim;
@@ -15,10 +16,6 @@ namespace {
 const std::string kVehicle = std::string(LVSIM_SOURCE_DIR) + "/tests/data/vehicle_small.toml";
 constexpr double kBetaMax = 5.15 * M_PI / 180.0;
 
-// Componentwise forward-error scale of a backward-stable solve (see test_cascade.cpp).
-Vec9 solutionScale(const MassSystem& s, const Vec9& a) {
-  return s.M.inverse().cwiseAbs() * (s.M.cwiseAbs() * a.cwiseAbs() + s.f.cwiseAbs());
-}
 
 }  // namespace
 
@@ -39,7 +36,7 @@ TEST(DataProgram, CascadeEqualsMassMatrixAtEveryNode) {
         const Vec9 a = solveAccelerations(sys);
         const auto& K = mode == GimbalMode::Free ? r.cascade_free[n] : r.cascade_locked[n];
         const Vec9 b = cascadeAccelerations(K, c, q, qd, 0.01, alpha, aero, mode, kBetaMax);
-        const Vec9 scale = solutionScale(sys, a);
+        const Vec9 scale = test::solutionScale(sys, a);
         for (int i = 0; i < kDof; ++i) ASSERT_LE(std::abs(a(i) - b(i)), 1e-12 * scale(i)) << "node " << n << " dof " << i;
       }
   }

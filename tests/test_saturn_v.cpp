@@ -6,6 +6,7 @@
 
 #include "io/vehicle_toml.hpp"
 #include "model/data_program.hpp"
+#include "support/accuracy.hpp"
 #include "support/random_point.hpp"
 
 using namespace lvsim;
@@ -98,8 +99,7 @@ TEST(SaturnV, CascadeEqualsMassMatrixAtEveryNode) {
       const Vec9 a = solveAccelerations(sys);
       const Vec9 b = cascadeAccelerations(mode == GimbalMode::Free ? r.cascade_free[n] : r.cascade_locked[n], c, q,
                                           qd, 0.01, alpha, aero, mode, kBetaMax);
-      // Componentwise forward-error scale of a backward-stable solve (see test_cascade.cpp).
-      const Vec9 scale = sys.M.inverse().cwiseAbs() * (sys.M.cwiseAbs() * a.cwiseAbs() + sys.f.cwiseAbs());
+      const Vec9 scale = test::solutionScale(sys, a);
       for (int i = 0; i < kDof; ++i) ASSERT_LE(std::abs(a(i) - b(i)), 1e-12 * scale(i)) << "t " << c.t << " dof " << i;
     }
   }
