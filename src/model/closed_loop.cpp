@@ -496,7 +496,7 @@ Linearization ClosedLoopVehicle::linearize(double t, const double* y) {
 // Modes, witnesses and resets (notes §5)
 
 namespace {
-bool stopEvents(const StopConfig& s) { return s.enabled && s.rule == StopRule::Event; }
+bool stopEvents(const StopConfig& s) { return s.enabled && s.rule == StopEquations::Event; }
 }  // namespace
 
 int ClosedLoopVehicle::numWitnesses() const {
@@ -606,7 +606,7 @@ bool ClosedLoopVehicle::checkModeExit(double t, Eigen::VectorXd& y, EventRecord&
 }
 
 bool ClosedLoopVehicle::postStep(double /*t*/, Eigen::VectorXd& y) {
-  if (!stop_.enabled || stop_.rule != StopRule::Clamp1967 || std::abs(y(kBeta)) <= stop_.beta_max) return false;
+  if (!stop_.enabled || stop_.rule != StopEquations::Clamp1967 || std::abs(y(kBeta)) <= stop_.beta_max) return false;
   y(kBeta) = std::copysign(stop_.beta_max, y(kBeta));  // seed: beta = sign(beta) 5.15 deg, beta' = 0
   y(kDof + kBeta) = 0.0;
   return true;

@@ -75,14 +75,14 @@ struct ControlConfig {
 };
 
 enum class ImpactLaw { Seed, Momentum };
-enum class StopRule { Event, Clamp1967 };  // Clamp1967: free equations + postStep clamp (RKG study)
+enum class StopEquations { Event, Clamp1967 };  // Clamp1967: free equations + postStep clamp (RKG study)
 
 struct StopConfig {
   bool enabled = true;
   double beta_max = 5.15 * M_PI / 180.0;  // rad
   ImpactLaw impact = ImpactLaw::Seed;
   double release_eps = 0.0;  // release when s beta''_free < -eps (rad/s^2, >= 0)
-  StopRule rule = StopRule::Event;
+  StopEquations rule = StopEquations::Event;
 };
 
 // Nonlinear rigid-body aero (E26) at (t, alpha): normal-force coefficient and centre of pressure
