@@ -366,3 +366,281 @@ TEST(ClosedLoop, FrozenLoopMatchesMatrixExponential) {
     EXPECT_LT(e_rich, 0.1 * e2) << e_rich;
   }
 }
+
+// ----- gimbal stop and aero modes (notes §5, E26) -------------------------------------------------
+
+namespace {
+
+// Sets the actuator states to the trim for output beta_A (DC gain K_A: input beta_A/K_A).
+void setActuatorOutput(const ClosedLoopVehicle& v, Eigen::VectorXd& y, double beta_A) {
+  const Eigen::VectorXd x = steadyState(makeActuator().realizeFactored(), beta_A / actuatorK_A);
+  y.segment(v.layout().actuator, x.size()) = x;
+}
+
+// Free gimbal acceleration by an independent LU solve at beta = s beta_max, beta' = 0.
+double independentFreeBetaDdot(ClosedLoopVehicle& v, const Eigen::VectorXd& y, int s) {
+  const Section2 c = synthetic(2e4);
+  Vec9 q = y.head<kDof>(), qd = y.segment<kDof>(kDof);
+  q(kBeta) = s * kBetaMax, qd(kBeta) = 0;
+  const Outputs o = v.outputs(kT, y.data());
+  const double alpha = angleOfAttack(c, q, qd, 0.02, 1.0);
+  return solveAccelerations(assembleMassSystem(c, q, qd, o.beta_A, alpha, linearRigidAero(c, alpha),
+                                               GimbalMode::Free, kBetaMax))(kBeta);
+}
+
+Eigen::VectorXd contactState(const ClosedLoopVehicle& v, int s, double beta_A) {
+  std::mt19937_64 rng(41);
+  Eigen::VectorXd y = randomState(v.size(), rng, 1e-3);
+  y(kBeta) = s * kBetaMax * (1 + 1e-9), y(kDof + kBeta) = s * 0.3;
+  setActuatorOutput(v, y, beta_A);
+  return y;
+}
+
+}  // namespace
+
+TEST(GimbalStop, ContactSticksOrGrazesBySignOfFreeAcceleration) {
+  for (int s : {+1, -1})
+    for (double pull : {2.0, -2.0}) {  // actuator beyond the stop (stick) or well inside (graze)
+      ClosedLoopVehicle v = makeVehicle({});
+      Eigen::VectorXd y = contactState(v, s, s * pull * kBetaMax);
+      ASSERT_EQ(v.numWitnesses(), 2);
+      double g[2];
+      v.witnesses(kT, y.data(), g);
+      EXPECT_EQ(g[0] > 0, s > 0);  // beta - beta_max
+      EXPECT_EQ(g[1] < 0, s < 0);  // beta + beta_max
+      const int i = s > 0 ? 0 : 1;
+      EventRecord ev;
+      EXPECT_FALSE(v.handleWitness(kT, y, i, -v.witnessDirection(i), ev));  // wrong direction: no event
+      const Eigen::VectorXd before = y;
+      ASSERT_TRUE(v.handleWitness(kT, y, i, v.witnessDirection(i), ev));
+      EXPECT_EQ(y(kBeta), s * kBetaMax);  // exact reset
+      EXPECT_EQ(y(kDof + kBeta), 0.0);
+      EXPECT_EQ(ev.y_before, before);
+      EXPECT_EQ(ev.y_after, y);
+      // Seed law: the other rates are untouched.
+      EXPECT_EQ(y.segment<8>(kDof + 1), before.segment<8>(kDof + 1));
+      const double bdd = independentFreeBetaDdot(v, y, s);
+      EXPECT_NEAR(ev.detail, bdd, 1e-12 * std::abs(bdd));
+      const bool stick = pull > 0;
+      EXPECT_EQ(s * bdd > 0, stick);
+      EXPECT_EQ(ev.kind, stick ? (s > 0 ? "stick_pos" : "stick_neg") : "graze");
+      EXPECT_EQ(v.mode(), stick ? s : 0);
+      EXPECT_FALSE(v.checkModeExit(kT, y, ev));  // the decision is final at this state
+    }
+}
+
+TEST(GimbalStop, StuckDynamicsAreTheLockedSystem) {
+  ClosedLoopVehicle v = makeVehicle({});
+  Eigen::VectorXd y = contactState(v, +1, 2 * kBetaMax);
+  EventRecord ev;
+  ASSERT_TRUE(v.handleWitness(kT, y, 0, +1, ev));
+  ASSERT_EQ(v.gimbalMode(), GimbalMode::StuckPos);
+  const Eigen::VectorXd yd = rhs(v, kT, y);
+  EXPECT_EQ(yd(kBeta), 0.0);
+  EXPECT_EQ(yd(kDof + kBeta), 0.0);
+  const Section2 c = synthetic(2e4);
+  const Outputs o = v.outputs(kT, y.data());
+  const Vec9 locked = solveAccelerations(assembleMassSystem(c, y.head<kDof>(), y.segment<kDof>(kDof), o.beta_A,
+                                                            o.alpha, linearRigidAero(c, o.alpha),
+                                                            GimbalMode::StuckPos, kBetaMax));
+  for (int i = 0; i < kDof; ++i) EXPECT_NEAR(yd(kDof + i), locked(i), 1e-13 * (std::abs(locked(i)) + 1)) << i;
+  EXPECT_EQ(o.gimbal_mode, 1);
+  EXPECT_GT(o.beta_dd_free, 0);
+}
+
+TEST(GimbalStop, ReleaseWhenTheStopWouldHaveToPull) {
+  for (double eps : {0.0, 50.0}) {
+    StopConfig stop;
+    stop.release_eps = eps;
+    ClosedLoopVehicle v = makeVehicle({}, stop);
+    Eigen::VectorXd y = contactState(v, -1, -2 * kBetaMax);
+    EventRecord ev;
+    ASSERT_TRUE(v.handleWitness(kT, y, 1, -1, ev));
+    ASSERT_EQ(v.gimbalMode(), GimbalMode::StuckNeg);
+    ASSERT_EQ(v.numWitnesses(), 1);
+    EXPECT_EQ(v.witnessDirection(0), -1);
+    double g;
+    v.witnesses(kT, y.data(), &g);
+    EXPECT_GT(g, 0);  // s beta''_free + eps > 0 while the actuator pushes into the stop
+    // Actuator just inside the stop: s beta''_free ~ -N_E 0.05 beta_max + the other terms, small
+    // and negative; the release threshold eps decides.
+    setActuatorOutput(v, y, -0.95 * kBetaMax);
+    v.witnesses(kT, y.data(), &g);
+    const double bdd = independentFreeBetaDdot(v, y, -1);
+    EXPECT_NEAR(g, -bdd + eps, 1e-12 * std::abs(bdd) + 1e-12);
+    ASSERT_LT(-bdd, 0);
+    ASSERT_GT(-bdd, -50);  // so that eps = 50 holds the engine on the stop
+    EXPECT_EQ(v.checkModeExit(kT, y, ev), eps == 0);
+    if (eps == 0) {
+      EXPECT_EQ(ev.kind, "release");
+      EXPECT_EQ(v.gimbalMode(), GimbalMode::Free);
+      EXPECT_EQ(y, ev.y_before);  // no reset on release
+      EXPECT_FALSE(v.checkModeExit(kT, y, ev));
+    } else {
+      ASSERT_TRUE(v.handleWitness(kT, y, 0, -1, ev));  // the witness itself always releases
+      EXPECT_EQ(ev.kind, "release");
+      EXPECT_EQ(v.mode(), 0);
+    }
+  }
+}
+
+TEST(GimbalStop, MomentumLawKeepsTheNonBetaMomenta) {
+  StopConfig stop;
+  stop.impact = ImpactLaw::Momentum;
+  ClosedLoopVehicle v = makeVehicle({}, stop);
+  Eigen::VectorXd y = contactState(v, +1, 2 * kBetaMax);
+  const Eigen::VectorXd before = y;
+  EventRecord ev;
+  ASSERT_TRUE(v.handleWitness(kT, y, 0, +1, ev));
+  EXPECT_EQ(y(kDof + kBeta), 0.0);
+  const Section2 c = synthetic(2e4);
+  const Mat9 KE = scaledMassMatrix(
+      c, assembleMassSystem(c, Vec9::Zero(), Vec9::Zero(), 0, 0, {}, GimbalMode::Free, kBetaMax).M);
+  const Vec9 p0 = KE * before.segment<kDof>(kDof), p1 = KE * y.segment<kDof>(kDof);
+  const Vec9 scale = KE.cwiseAbs() * before.segment<kDof>(kDof).cwiseAbs();
+  for (int k = 1; k < kDof; ++k) EXPECT_NEAR(p1(k), p0(k), 1e-13 * scale(k)) << k;  // a few ulps of the sums
+  // The reaction on the vehicle is real: the rigid rates change (unlike the seed law).
+  EXPECT_GT(std::abs(y(kDof + kPhi) - before(kDof + kPhi)), 1e-6);
+}
+
+// An event-located RK4 (bisection of the crossing inside the step) of a loop driven hard into
+// the stop: a 0.15 rad attitude error at high q asks for 0.9*0.15 rad > beta_max.
+struct HybridRun {
+  std::vector<EventRecord> events;
+  double max_abs_beta = 0;
+  bool stuck_exact = true;
+};
+
+HybridRun runHybrid(ClosedLoopVehicle& v, Eigen::VectorXd y, double t_end, double h) {
+  HybridRun run;
+  double t = 0;
+  const auto crossed = [](double g0, double g1, int dir) { return dir > 0 ? g0 < 0 && g1 >= 0 : g0 > 0 && g1 <= 0; };
+  while (t < t_end - 1e-12) {
+    Eigen::VectorXd y1 = rk4Step(v, t, y, h);
+    const int nw = v.numWitnesses();
+    std::vector<double> g0(nw), g1(nw);
+    v.witnesses(t, y.data(), g0.data());
+    v.witnesses(t + h, y1.data(), g1.data());
+    int hit = -1;
+    for (int i = 0; i < nw && hit < 0; ++i)
+      if (crossed(g0[i], g1[i], v.witnessDirection(i))) hit = i;
+    if (hit < 0) {
+      t += h, y = y1;
+    } else {
+      double lo = 0, hi = 1;
+      std::vector<double> gm(nw);
+      while ((hi - lo) * h > 1e-13) {
+        const double mid = (lo + hi) / 2;
+        const Eigen::VectorXd ym = rk4Step(v, t, y, mid * h);
+        v.witnesses(t + mid * h, ym.data(), gm.data());
+        (crossed(g0[hit], gm[hit], v.witnessDirection(hit)) ? hi : lo) = mid;
+      }
+      y = rk4Step(v, t, y, hi * h), t += hi * h;
+      EventRecord ev;
+      if (v.handleWitness(t, y, hit, v.witnessDirection(hit), ev)) run.events.push_back(ev);
+      for (int n = 0; n < 4 && v.checkModeExit(t, y, ev); ++n) run.events.push_back(ev);
+    }
+    run.max_abs_beta = std::max(run.max_abs_beta, std::abs(y(kBeta)));
+    if (v.gimbalMode() != GimbalMode::Free)
+      run.stuck_exact &= y(kBeta) == stopSide(v.gimbalMode()) * kBetaMax && y(kDof + kBeta) == 0.0;
+  }
+  return run;
+}
+
+TEST(GimbalStop, DrivenIntoTheStopSticksAndReleases) {
+  for (ImpactLaw law : {ImpactLaw::Seed, ImpactLaw::Momentum}) {
+    StopConfig stop;
+    stop.impact = law;
+    Case k;
+    k.q = 3.5e4;
+    k.alpha_w = 0.05;
+    ClosedLoopVehicle v = makeVehicle(k, stop);
+    Eigen::VectorXd y0 = Eigen::VectorXd::Zero(v.size());
+    y0(kPhi) = 0.15;
+    const HybridRun run = runHybrid(v, y0, 4.0, 2e-3);
+    int sticks = 0, releases = 0;
+    for (const EventRecord& ev : run.events) {
+      const int s = ev.mode_before != 0 ? ev.mode_before : (ev.y_after(kBeta) > 0 ? 1 : -1);
+      if (ev.kind.rfind("stick", 0) == 0) {
+        ++sticks;
+        EXPECT_EQ(std::abs(ev.y_after(kBeta)), kBetaMax);
+        EXPECT_EQ(ev.y_after(kDof + kBeta), 0.0);
+        EXPECT_GT(s * ev.detail, 0);
+        EXPECT_GT(s * ev.y_before(kDof + kBeta), 0);  // arrived moving outward
+      } else if (ev.kind == "release") {
+        ++releases;
+        // Located to 1e-13 s: beta''_free ~ 0 (its rate is ~1e3 rad/s^3).
+        EXPECT_LE(s * ev.detail, 0);
+        EXPECT_LT(std::abs(ev.detail), 1e-6);
+        EXPECT_EQ(ev.y_after, ev.y_before);
+      }
+    }
+    EXPECT_GE(sticks, 1);
+    EXPECT_GE(releases, 1);
+    EXPECT_TRUE(run.stuck_exact);
+    EXPECT_LE(run.max_abs_beta, kBetaMax * (1 + 1e-9));
+    EXPECT_EQ(v.gimbalMode(), GimbalMode::Free);  // recovers: B_r beta_max beats the aero moment
+  }
+}
+
+TEST(GimbalStop, Clamp1967RuleClampsAfterTheStep) {
+  StopConfig stop;
+  stop.rule = StopRule::Clamp1967;
+  ClosedLoopVehicle v = makeVehicle({}, stop);
+  EXPECT_EQ(v.numWitnesses(), 0);  // free equations throughout
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());
+  y(kBeta) = -1.2 * kBetaMax, y(kDof + kBeta) = -0.4;
+  EXPECT_TRUE(v.postStep(kT, y));
+  EXPECT_EQ(y(kBeta), -kBetaMax);
+  EXPECT_EQ(y(kDof + kBeta), 0.0);
+  y(kDof + kBeta) = 0.1;
+  EXPECT_FALSE(v.postStep(kT, y));  // |beta| = beta_max is not beyond
+  ClosedLoopVehicle w = makeVehicle({});
+  y(kBeta) = 2 * kBetaMax;
+  EXPECT_FALSE(w.postStep(kT, y));  // the event rule never clamps
+}
+
+TEST(NonlinearAero, SwitchWithHysteresis) {
+  std::vector<double> as = {0, 0.05, 0.3};
+  Eigen::MatrixXd cn(1, 3), xcp(1, 3);
+  cn << 0, 4.5 * 0.05 * 1.2, 4.5 * 0.3 * 1.3;  // first cell: 1.2 C_Nalpha alpha
+  xcp << 45, 45, 40;
+  AeroConfig aero;
+  aero.nonlinear = true;
+  aero.table = AeroTable2D({0}, as, cn, xcp);
+  StopConfig stop;
+  stop.enabled = false;
+  ClosedLoopVehicle v = makeVehicle({}, stop, aero);
+  ASSERT_EQ(v.numWitnesses(), 1);
+  EXPECT_EQ(v.witnessDirection(0), +1);
+  const double deg = M_PI / 180;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());
+  auto setAlpha = [&](double a) { y(kPhi) = a - 0.02; };  // alpha = phi + alpha_w at Y' = 0
+  setAlpha(-2.5 * deg);
+  double g;
+  v.witnesses(kT, y.data(), &g);
+  EXPECT_NEAR(g, 0.5 * deg, 1e-15);
+  EventRecord ev;
+  ASSERT_TRUE(v.handleWitness(kT, y, 0, +1, ev));
+  EXPECT_EQ(ev.kind, "aero_switch");
+  EXPECT_TRUE(v.aeroTableActive());
+  EXPECT_EQ(v.mode(), 3);
+  EXPECT_EQ(v.witnessDirection(0), -1);
+  // The table is used: the rigid aero is q S_A C_N(alpha)/m and -q S_A C_N (x_cg - x_cp)/I with
+  // C_N odd in alpha, here 1.2 times the linear values.
+  const Section2 c = synthetic(2e4);
+  const double a = -2.5 * deg;
+  const Outputs o = v.outputs(kT, y.data());
+  ASSERT_NEAR(o.alpha, a, 1e-16);
+  const RigidAero lin = linearRigidAero(c, a), tab{1.2 * lin.Y, 1.2 * lin.phi};
+  const Vec9 q = y.head<kDof>(), qd = y.segment<kDof>(kDof);
+  const Vec9 expect = solveAccelerations(assembleMassSystem(c, q, qd, o.beta_A, a, tab, GimbalMode::Free, kBetaMax));
+  const Vec9 got = rhs(v, kT, y).segment<kDof>(kDof);
+  EXPECT_LT((got - expect).cwiseAbs().maxCoeff(), 1e-13 * expect.cwiseAbs().maxCoeff());
+  setAlpha(1.95 * deg);
+  EXPECT_FALSE(v.checkModeExit(kT, y, ev));  // inside the hysteresis band
+  setAlpha(1.85 * deg);
+  EXPECT_TRUE(v.checkModeExit(kT, y, ev));
+  EXPECT_FALSE(v.aeroTableActive());
+  EXPECT_NEAR(ev.detail, 1.85 * deg, 1e-15);
+}
