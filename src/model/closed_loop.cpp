@@ -414,7 +414,7 @@ void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, con
 
   if (!ydot) return;
   for (int i = 0; i < kDof; ++i) ydot[i] = qd(i), ydot[kDof + i] = s.qdd(i);
-  if (mode != GimbalMode::Free) ydot[kBeta] = 0.0;  // beta held at the stop
+  if (mode != GimbalMode::Free) ydot[kBeta] = ydot[kDof + kBeta] = 0.0;  // beta held at the stop
   rate_.derivative(x_rate, s.r_i, ydot + lay_.rate);
   pos_.derivative(x_pos, u_pos, ydot + lay_.pos);
   accel_.derivative(x_acc, s.accel, ydot + lay_.accel);
@@ -487,7 +487,7 @@ Linearization ClosedLoopVehicle::linearize(double t, const double* y) {
   const double lmax = L.eigenvalues.cwiseAbs().maxCoeff();
   double hi = 0, lo = std::numeric_limits<double>::infinity();
   for (const auto& l : L.eigenvalues)
-    if (l.real() < -1e-12 * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
+    if (l.real() < -1e-9 * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
   L.stiffness_ratio = hi > 0 ? hi / lo : 0.0;
   return L;
 }

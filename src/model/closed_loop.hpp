@@ -137,7 +137,7 @@ struct Linearization {
   Eigen::MatrixXd J;
   Eigen::VectorXd b;                // ydot = J y + b in the current mode at this t
   Eigen::VectorXcd eigenvalues;
-  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-12 max|lambda|
+  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-9 max|lambda| (drops the drift zeros)
 };
 
 class ClosedLoopVehicle : public HybridOde {
