@@ -70,7 +70,7 @@ struct ControlConfig {
   FilterConstants filters;
   GainSchedule gains{GainScheduleParams{}};
   bool use_integral = false;           // a2/s as the state z_I (E9); a2 from the schedule
-  bool option2_printed_form = false;   // E8: g3 Y' + g4 Y'' instead of g3 Y + g4 Y'
+  bool option2_printed_form = false;   // E8, Option 2 only: g3 Y' + g4 Y'' instead of g3 Y + g4 Y'
   bool actuator = true;                // false: beta_A = beta_c
 };
 
