@@ -70,7 +70,7 @@ struct ControlConfig {
   FilterConstants filters;
   GainSchedule gains{GainScheduleParams{}};
   bool use_integral = false;           // a2/s as the state z_I (E9); a2 from the schedule
-  bool option2_printed_form = false;   // E8: g3 Y' + g4 Y'' instead of g3 Y + g4 Y'
+  bool option2_printed_form = false;   // E8, Option 2 only: g3 Y' + g4 Y'' instead of g3 Y + g4 Y'
   bool actuator = true;                // false: beta_A = beta_c
 };
 
@@ -137,7 +137,7 @@ struct Linearization {
   Eigen::MatrixXd J;
   Eigen::VectorXd b;                // ydot = J y + b in the current mode at this t
   Eigen::VectorXcd eigenvalues;
-  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-12 max|lambda|
+  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-9 max|lambda| (drops the drift zeros)
 };
 
 class ClosedLoopVehicle : public HybridOde {
