@@ -8,58 +8,21 @@
 #include "support/closed_loop_vehicle.hpp"
 
 using namespace lvsim;
+using namespace lvsim::test;
 
 namespace {
 
-constexpr double kBetaMax = 5.15 * M_PI / 180.0;
 constexpr double kT = 60;  // the synthetic point's flight time
-
-struct Case {
-  ControlOption option = ControlOption::One;
-  NotchOption notch = NotchOption::A;
-  bool integral = false, printed = false;
-  double q = 2.0e4, alpha_w = 0.02;
-  AccelMethod accel = AccelMethod::LU;
-};
 
 const Case kLoops[] = {{}, {ControlOption::One, NotchOption::B}, {ControlOption::One, NotchOption::C},
                        {ControlOption::Two}, {ControlOption::One, NotchOption::A, true},
                        {ControlOption::Two, NotchOption::A, true, true}};
-
-Section2 synthetic(double q) { return computeSection2(test::syntheticPoint(q), Variant::Resolved); }
-
-ClosedLoopVehicle makeVehicle(const Case& k, StopConfig stop = {}, AeroConfig aero = {}) {
-  CoefficientTable table = test::constantTable(synthetic(k.q));
-  if (k.accel == AccelMethod::CascadeTables) table.computeCascadeTables();
-  ControlConfig ctl;
-  ctl.option = k.option;
-  ctl.notch = k.notch;
-  ctl.filters = test::syntheticFilters();
-  ctl.gains = GainSchedule(test::constantGains(0.9, 0.69, 0.002, 0.0, 5e-4, k.integral ? 0.2 : 0.0));
-  ctl.use_integral = k.integral;
-  ctl.option2_printed_form = k.printed;
-  ClosedLoopOptions opt;
-  opt.accel = k.accel;
-  return ClosedLoopVehicle(table, ctl, stop, aero, Table1D({0.0}, {k.alpha_w}), opt);
-}
 
 Eigen::VectorXd randomState(int n, std::mt19937_64& rng, double scale = 1e-2) {
   std::uniform_real_distribution<double> u(-scale, scale);
   Eigen::VectorXd y(n);
   for (int i = 0; i < n; ++i) y(i) = u(rng);
   return y;
-}
-
-Eigen::VectorXd rhs(ClosedLoopVehicle& v, double t, const Eigen::VectorXd& y) {
-  Eigen::VectorXd d(v.size());
-  v.rhs(t, y.data(), d.data());
-  return d;
-}
-
-Eigen::VectorXd rk4Step(ClosedLoopVehicle& v, double t, const Eigen::VectorXd& y, double h) {
-  const Eigen::VectorXd k1 = rhs(v, t, y), k2 = rhs(v, t + h / 2, y + h / 2 * k1);
-  const Eigen::VectorXd k3 = rhs(v, t + h / 2, y + h / 2 * k2), k4 = rhs(v, t + h, y + h * k3);
-  return y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
 }
 
 Eigen::VectorXd rk4(ClosedLoopVehicle& v, Eigen::VectorXd y, double t_end, int steps) {
@@ -501,50 +464,6 @@ TEST(GimbalStop, MomentumLawKeepsTheNonBetaMomenta) {
   for (int k = 1; k < kDof; ++k) EXPECT_NEAR(p1(k), p0(k), 1e-13 * scale(k)) << k;  // a few ulps of the sums
   // The reaction on the vehicle is real: the rigid rates change (unlike the seed law).
   EXPECT_GT(std::abs(y(kDof + kPhi) - before(kDof + kPhi)), 1e-6);
-}
-
-// An event-located RK4 (bisection of the crossing inside the step) of a loop driven hard into
-// the stop: a 0.15 rad attitude error at high q asks for 0.9*0.15 rad > beta_max.
-struct HybridRun {
-  std::vector<EventRecord> events;
-  double max_abs_beta = 0;
-  bool stuck_exact = true;
-};
-
-HybridRun runHybrid(ClosedLoopVehicle& v, Eigen::VectorXd y, double t_end, double h) {
-  HybridRun run;
-  double t = 0;
-  const auto crossed = [](double g0, double g1, int dir) { return dir > 0 ? g0 < 0 && g1 >= 0 : g0 > 0 && g1 <= 0; };
-  while (t < t_end - 1e-12) {
-    Eigen::VectorXd y1 = rk4Step(v, t, y, h);
-    const int nw = v.numWitnesses();
-    std::vector<double> g0(nw), g1(nw);
-    v.witnesses(t, y.data(), g0.data());
-    v.witnesses(t + h, y1.data(), g1.data());
-    int hit = -1;
-    for (int i = 0; i < nw && hit < 0; ++i)
-      if (crossed(g0[i], g1[i], v.witnessDirection(i))) hit = i;
-    if (hit < 0) {
-      t += h, y = y1;
-    } else {
-      double lo = 0, hi = 1;
-      std::vector<double> gm(nw);
-      while ((hi - lo) * h > 1e-13) {
-        const double mid = (lo + hi) / 2;
-        const Eigen::VectorXd ym = rk4Step(v, t, y, mid * h);
-        v.witnesses(t + mid * h, ym.data(), gm.data());
-        (crossed(g0[hit], gm[hit], v.witnessDirection(hit)) ? hi : lo) = mid;
-      }
-      y = rk4Step(v, t, y, hi * h), t += hi * h;
-      EventRecord ev;
-      if (v.handleWitness(t, y, hit, v.witnessDirection(hit), ev)) run.events.push_back(ev);
-      for (int n = 0; n < 4 && v.checkModeExit(t, y, ev); ++n) run.events.push_back(ev);
-    }
-    run.max_abs_beta = std::max(run.max_abs_beta, std::abs(y(kBeta)));
-    if (v.gimbalMode() != GimbalMode::Free)
-      run.stuck_exact &= y(kBeta) == stopSide(v.gimbalMode()) * kBetaMax && y(kDof + kBeta) == 0.0;
-  }
-  return run;
 }
 
 TEST(GimbalStop, DrivenIntoTheStopSticksAndReleases) {
