@@ -9,13 +9,10 @@
 #include <toml++/toml.h>
 #include <vector>
 
+#include "model/provenance.hpp"
 #include "model/wind.hpp"
 
 namespace lvsim {
-
-struct Provenance {
-  std::string source, grade;  // grade: P, P-fig, S, D, E, R or GAP (saturn-v-as506-data.md §0)
-};
 
 // Contents of a synthetic wind data file.
 struct SyntheticWindData {

@@ -7,14 +7,10 @@
 #include <vector>
 
 #include "model/coefficients.hpp"
+#include "model/provenance.hpp"
 #include "model/table.hpp"
 
 namespace lvsim {
-
-struct Provenance {
-  std::string source, grade;  // grade: P, P-fig, S, D, E, R (saturn-v-as506-data.md §0)
-  bool placeholder() const { return grade == "E" || grade == "R"; }
-};
 
 struct TimeTable {
   Table1D table;

@@ -1,0 +1,92 @@
+#include "cli/run_setup.hpp"
+
+#include <filesystem>
+
+#include "io/errors.hpp"
+#include "io/vehicle_toml.hpp"
+
+namespace lvsim {
+
+namespace {
+
+std::string resolve(const std::string& base_file, const std::string& path) {
+  const std::filesystem::path p(path);
+  return p.is_absolute() ? path : (std::filesystem::path(base_file).parent_path() / p).string();
+}
+
+// The reference trajectory the wind angle is evaluated along: the Data Program's nodes.
+ReferenceTrajectory trajectoryOf(const DataProgramResult& r) {
+  std::vector<double> t, h, V, M, q, chi;
+  for (const PhysicalPoint& p : r.points) {
+    t.push_back(p.t), h.push_back(p.altitude), V.push_back(p.V), M.push_back(p.mach), q.push_back(p.q);
+    chi.push_back(p.chi_c);
+  }
+  return ReferenceTrajectory::fromColumns(t, h, V, M, q, chi);
+}
+
+Table1D windAngle(const RunCase& c, const DataProgramResult& r, std::string& description) {
+  if (c.wind.kind == "none") {
+    description = "calm";
+    return Table1D({r.points.front().t}, {0.0});
+  }
+  const ReferenceTrajectory traj = trajectoryOf(r);
+  const WindSetup setup = buildWindSetup(c.wind, &traj);
+  description = setup.description;
+  const WindExcitation ex = makeWindExcitation(c.wind, setup, traj);
+  // alpha_w on a 0.1 s grid plus every profile breakpoint (alphaWTable adds them).
+  std::vector<double> times;
+  for (double t = traj.tBegin(); t < traj.tEnd(); t += 0.1) times.push_back(t);
+  times.push_back(traj.tEnd());
+  return ex.alphaWTable(times);
+}
+
+}  // namespace
+
+RunSetup buildRun(const RunCase& c) {
+  RunSetup s;
+  s.run_case = c;
+  const std::string vehicle_file = resolve(c.file, c.vehicle);
+  s.input_files = {c.file, vehicle_file};
+  const VehicleDescription v = readVehicleToml(vehicle_file);
+  try {
+    s.data = runDataProgram(v, c.variant);
+  } catch (const std::domain_error& e) {
+    throw InputError(vehicle_file, "", 0, e.what());
+  }
+  std::vector<double> times;
+  for (const Section2& sc : s.data.coefficients) times.push_back(sc.t);
+  CoefficientTable table(times, s.data.coefficients, c.interp);
+  ClosedLoopOptions opt = c.options;
+  opt.accel = AccelMethod::LU;
+  if (c.solver == SolverKind::Rkg) {
+    opt.accel = c.rkg_coefficients == RkgCoefficients::Exact ? AccelMethod::CascadeExact : AccelMethod::CascadeTables;
+    if (c.rkg_coefficients == RkgCoefficients::Tables) table.setCascadeTables(s.data.cascade_free, s.data.cascade_locked);
+  }
+  Table1D alpha_w;
+  try {
+    alpha_w = windAngle(c, s.data, s.wind_description);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(c.file, "wind", 0, e.what());
+  }
+  StopConfig stop = c.stop;
+  if (c.solver == SolverKind::Rkg && c.rkg.rule == StopRule::clamp1967) stop.rule = StopEquations::Clamp1967;
+  try {
+    s.model = std::make_unique<ClosedLoopVehicle>(table, c.control, stop, c.aero, alpha_w, opt);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(c.file, "", 0, e.what());
+  }
+  const std::vector<std::string> names = s.model->stateNames();
+  s.y0 = Eigen::VectorXd::Zero(s.model->size());
+  for (const auto& [name, value] : c.initial.values) {
+    auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw InputError(c.file, "initial." + name, 0, "no such state in this configuration");
+    s.y0(it - names.begin()) = value;
+  }
+  if (c.stop.enabled && std::abs(s.y0(kBeta)) > c.stop.beta_max)
+    throw InputError(c.file, "initial.beta", 0, "initial gimbal angle beyond the stop");
+  return s;
+}
+
+}  // namespace lvsim
