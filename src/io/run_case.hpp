@@ -22,7 +22,7 @@ struct InitialState {
 
 struct RunCase {
   std::string file;                 // the case file itself
-  std::string vehicle;              // path of the vehicle TOML (relative paths: to the case file)
+  std::string vehicle;              // vehicle TOML, resolved against the case file's directory
   Variant variant = Variant::Resolved;
   Interp interp = Interp::Linear;   // coefficient interpolation in time
   double t0 = 0, t_final = 0;       // s; t_final <= 0: the last vehicle node
@@ -30,10 +30,10 @@ struct RunCase {
   ControlConfig control;            // option, F_N, filter constants, gain schedule, z_I, E8 form
   StopConfig stop;                  // beta_max, impact law, release hysteresis, enabled
   AeroConfig aero;                  // nonlinear option (table from aero_table CSV), v_floor
-  std::string aero_table;           // path of the C_N(t, alpha), x_cp(t, alpha) table ("" = none)
+  std::string aero_table;           // C_N(t, alpha), x_cp(t, alpha) CSV, resolved ("" = none)
   WindCase wind;                    // kind "none" = calm
   ClosedLoopOptions options;        // acceleration method is set from the solver choice
-  InitialState initial;
+  InitialState initial;            // names not checked here: the run command validates them
 
   SolverKind solver = SolverKind::Cvode;
   CvodeOptions cvode;
@@ -44,6 +44,7 @@ struct RunCase {
 };
 
 // Throws InputError (file:line: key: what) on any malformed, missing, unknown or inconsistent key.
+// Format: docs/case-format.md.
 RunCase readRunCase(const std::string& file);
 
 // Every resolved setting as flat "section.key" -> text, for the /config group of output files.

@@ -62,6 +62,11 @@ bool TomlSection::isTable(const std::string& key) const {
   return n && n->is_table();
 }
 
+bool TomlSection::isArray(const std::string& key) const {
+  const toml::node* n = table_.get(key);
+  return n && n->is_array();
+}
+
 const toml::node& TomlSection::node(const std::string& key) const {
   const toml::node* n = table_.get(key);
   if (!n) fail(key, "missing key");
@@ -83,6 +88,12 @@ long TomlSection::integer(const std::string& key) const {
   const toml::node& n = node(key);
   if (!n.is_integer()) fail(key, "expected an integer");
   return static_cast<long>(*n.value<int64_t>());
+}
+
+bool TomlSection::boolean(const std::string& key) const {
+  const toml::node& n = node(key);
+  if (!n.is_boolean()) fail(key, "expected true or false");
+  return *n.value<bool>();
 }
 
 double TomlSection::toNumber(const toml::node& n, const std::string& key) const {

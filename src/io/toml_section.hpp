@@ -18,9 +18,11 @@ class TomlSection {
 
   bool has(const std::string& key) const;
   bool isTable(const std::string& key) const;
+  bool isArray(const std::string& key) const;
   std::string string(const std::string& key) const;
   std::string stringOr(const std::string& key, const std::string& fallback) const;
   long integer(const std::string& key) const;
+  bool boolean(const std::string& key) const;                     // true | false
   double number(const std::string& key) const;                    // a bare number
   double quantity(const std::string& key, Kind kind) const;       // {value, units}
   std::vector<double> numbers(const std::string& key) const;      // array of numbers

@@ -9,13 +9,12 @@
 #include <toml++/toml.h>
 #include <vector>
 
+#include "model/vehicle.hpp"
 #include "model/wind.hpp"
 
 namespace lvsim {
 
-struct Provenance {
-  std::string source, grade;  // grade: P, P-fig, S, D, E, R or GAP (saturn-v-as506-data.md §0)
-};
+// Provenance: model/vehicle.hpp (one definition; wind files also allow the grade GAP).
 
 // Contents of a synthetic wind data file.
 struct SyntheticWindData {

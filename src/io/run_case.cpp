@@ -1,0 +1,526 @@
+#include "io/run_case.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/toml_section.hpp"
+
+namespace lvsim {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------- named choices (one table for parsing and for printing) ----------------
+
+template <class E>
+using Names = std::vector<std::pair<const char*, E>>;
+
+const Names<Variant> kVariant{{"resolved", Variant::Resolved}, {"1967-literal", Variant::Literal1967}};
+const Names<Interp> kInterp{{"linear", Interp::Linear}, {"cubic", Interp::Cubic}};
+const Names<NotchOption> kNotch{{"A", NotchOption::A}, {"B", NotchOption::B}, {"C", NotchOption::C}};
+const Names<ImpactLaw> kImpact{{"seed", ImpactLaw::Seed}, {"momentum", ImpactLaw::Momentum}};
+const Names<StopEquations> kStopEq{{"event", StopEquations::Event}, {"1967-clamp", StopEquations::Clamp1967}};
+const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"rkg", SolverKind::Rkg}};
+const Names<CvodeMethod> kMethod{{"bdf", CvodeMethod::bdf}, {"adams", CvodeMethod::adams}};
+const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
+const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", JacobianKind::dq}};
+const Names<BreakpointPolicy> kBreak{
+    {"ignore", BreakpointPolicy::ignore}, {"stop", BreakpointPolicy::stop}, {"reinit", BreakpointPolicy::reinit}};
+const Names<StopRule> kRule{{"held", StopRule::held}, {"located", StopRule::located}, {"1967-clamp", StopRule::clamp1967}};
+const Names<RkgForm> kForm{{"gill", RkgForm::gill}, {"butcher", RkgForm::butcher}};
+const Names<RkgCoefficients> kCoef{{"exact", RkgCoefficients::Exact}, {"tables", RkgCoefficients::Tables}};
+const Names<AccelMethod> kAccel{
+    {"lu", AccelMethod::LU}, {"cascade-exact", AccelMethod::CascadeExact}, {"cascade-tables", AccelMethod::CascadeTables}};
+
+template <class E>
+E pick(const TomlSection& s, const std::string& key, const Names<E>& names, E fallback) {
+  if (!s.has(key)) return fallback;
+  const std::string v = s.string(key);
+  std::string list;
+  for (const auto& [n, e] : names) {
+    if (v == n) return e;
+    list += (list.empty() ? "" : ", ") + std::string(n);
+  }
+  s.fail(key, "unknown value '" + v + "' (" + list + ")");
+}
+
+template <class E>
+std::string nameOf(const Names<E>& names, E e) {
+  for (const auto& [n, v] : names)
+    if (v == e) return n;
+  return "?";
+}
+
+std::string text(double v);  // shortest round-trip text (attributes section)
+
+// ---------------- small readers ----------------
+
+bool flagOr(const TomlSection& s, const std::string& key, bool fallback) {
+  return s.has(key) ? s.boolean(key) : fallback;
+}
+
+double numberOr(const TomlSection& s, const std::string& key, double fallback) {
+  return s.has(key) ? s.number(key) : fallback;
+}
+
+double positiveOr(const TomlSection& s, const std::string& key, double fallback) {
+  const double v = numberOr(s, key, fallback);
+  if (s.has(key) && !(v > 0)) s.fail(key, "must be > 0");
+  return v;
+}
+
+double nonNegativeOr(const TomlSection& s, const std::string& key, double fallback) {
+  const double v = numberOr(s, key, fallback);
+  if (v < 0) s.fail(key, "must be >= 0");
+  return v;
+}
+
+long integerAtLeast(const TomlSection& s, const std::string& key, long fallback, long lowest) {
+  if (!s.has(key)) return fallback;
+  const long v = s.integer(key);
+  if (v < lowest) s.fail(key, "must be >= " + std::to_string(lowest));
+  return v;
+}
+
+// A file named relative to the case file's directory; it must exist.
+std::string existingFile(const TomlSection& s, const std::string& key) {
+  const fs::path p = s.string(key);
+  const fs::path full = p.is_absolute() ? p : fs::path(s.file()).parent_path() / p;
+  if (!fs::is_regular_file(full)) s.fail(key, "file not found: " + full.string());
+  return full.string();
+}
+
+// The sub-table `key` of s, or an empty table when absent (all its defaults apply).
+TomlSection optionalSection(const TomlSection& s, const std::string& key) {
+  static const toml::table empty;
+  return s.has(key) ? s.section(key) : TomlSection(empty, s.file(), s.keyPath(key));
+}
+
+// ---------------- [control] ----------------
+
+struct FilterKey {
+  const char* key;
+  double FilterConstants::*member;
+  bool frequency;
+};
+using FC = FilterConstants;
+const FilterKey kFilterKeys[] = {
+    {"zeta1", &FC::zeta1, false},   {"zeta2", &FC::zeta2, false},   {"zeta3", &FC::zeta3, false},
+    {"zeta4", &FC::zeta4, false},   {"zeta5", &FC::zeta5, false},   {"zeta6", &FC::zeta6, false},
+    {"zeta7", &FC::zeta7, false},   {"zeta8", &FC::zeta8, false},   {"omega1", &FC::omega1, true},
+    {"omega2", &FC::omega2, true},  {"omega3", &FC::omega3, true},  {"omega4", &FC::omega4, true},
+    {"omega5", &FC::omega5, true},  {"omega6", &FC::omega6, true},  {"omega7", &FC::omega7, true},
+    {"omega8", &FC::omega8, true},  {"omega9", &FC::omega9, true},  {"omega_r1", &FC::omega_r1, true},
+    {"omega_r2", &FC::omega_r2, true}, {"omega_a", &FC::omega_a, true}};
+
+// The constants each filter of B.37-B.46 uses (filters.hpp factories).
+std::vector<std::string> neededConstants(ControlOption option, NotchOption notch) {
+  std::vector<std::string> k;
+  auto q = [&](int i) { k.push_back("zeta" + std::to_string(i)), k.push_back("omega" + std::to_string(i)); };
+  if (option == ControlOption::One) {
+    for (int i : {1, 2, 3}) q(i);
+    if (notch != NotchOption::A) q(4);
+    if (notch == NotchOption::B) k.push_back("omega5");
+    if (notch == NotchOption::C) q(5);
+    k.insert(k.end(), {"omega_r1", "omega_r2"});
+  } else {
+    for (int i : {1, 3, 4, 5, 6, 7, 8}) q(i);
+    k.insert(k.end(), {"omega2", "omega9"});
+  }
+  k.push_back("omega_a");
+  return k;
+}
+
+FilterConstants readFilters(const TomlSection& f, ControlOption option, NotchOption notch) {
+  FilterConstants c;
+  for (const FilterKey& k : kFilterKeys)
+    if (f.has(k.key)) c.*k.member = k.frequency ? f.quantity(k.key, Kind::Frequency) : f.number(k.key);
+  const std::string filters = option == ControlOption::One ? "F_N, F_rg, F_a" : "F_pg, F_rg, F_a";
+  for (const std::string& k : neededConstants(option, notch))
+    if (!f.has(k)) f.fail(k, "missing key (needed by " + filters + " of Option " +
+                                 std::to_string(static_cast<int>(option)) + ")");
+  f.finish();
+  return c;
+}
+
+using GP = GainScheduleParams;
+struct GainKey {
+  const char* key;
+  double GP::*member;
+};
+const GainKey kGainKeys[] = {
+    {"a_o", &GP::a_o},   {"a_o1", &GP::a_o1}, {"m_1", &GP::m_1},   {"a_o2", &GP::a_o2}, {"a_o3", &GP::a_o3},
+    {"m_2", &GP::m_2},   {"a_o4", &GP::a_o4}, {"K_N", &GP::K_N},   {"K_N1", &GP::K_N1}, {"K_N2", &GP::K_N2},
+    {"a_1", &GP::a_1},   {"a_11", &GP::a_11}, {"a_12", &GP::a_12}, {"g_20", &GP::g_20}, {"m_3", &GP::m_3},
+    {"g_21", &GP::g_21}, {"g_22", &GP::g_22}, {"m_4", &GP::m_4},   {"g_3", &GP::g_3},   {"g_31", &GP::g_31},
+    {"g_32", &GP::g_32}, {"g_4", &GP::g_4},   {"g_41", &GP::g_41}, {"g_42", &GP::g_42}, {"a_2", &GP::a_2},
+    {"TGC1", &GP::TGC1}, {"TGC2", &GP::TGC2}, {"TGC3", &GP::TGC3}, {"TGC4", &GP::TGC4}, {"TGC5", &GP::TGC5},
+    {"TGC6", &GP::TGC6}, {"TGC7", &GP::TGC7}, {"TGC8", &GP::TGC8}, {"TGC9", &GP::TGC9}};
+
+GP readB4(const TomlSection& g) {
+  GP p;
+  for (const GainKey& k : kGainKeys)
+    if (g.has(k.key)) p.*k.member = g.number(k.key);
+  p.a2_equals_a0 = flagOr(g, "a2_equals_a0", false);
+  return p;
+}
+
+// Step gains (one switch_times list for a0, a1 and a switching K_N) mapped by stepSchedule.
+GP readSteps(const TomlSection& g) {
+  const std::vector<double> times = g.has("switch_times") ? g.numbers("switch_times") : std::vector<double>{};
+  const StepGain a0{times, g.numbers("a0")}, a1{times, g.numbers("a1")};
+  StepGain K_N{{}, {1.0}};
+  if (g.has("K_N")) K_N = g.isArray("K_N") ? StepGain{times, g.numbers("K_N")} : StepGain{{}, {g.number("K_N")}};
+  GP p = stepSchedule(a0, a1, K_N);
+  p.g_3 = numberOr(g, "g3", 0.0);
+  p.g_4 = numberOr(g, "g4", 0.0);
+  p.a_2 = numberOr(g, "a2", 0.0);
+  p.a2_equals_a0 = flagOr(g, "a2_equals_a0", false);
+  return p;
+}
+
+GainSchedule readGains(const TomlSection& control) {
+  const TomlSection g = control.section("gains");
+  const std::string form = g.string("form");
+  if (form != "steps" && form != "B.4") g.fail("form", "unknown value '" + form + "' (steps, B.4)");
+  try {
+    GainSchedule s(form == "steps" ? readSteps(g) : readB4(g));
+    g.finish();
+    return s;
+  } catch (const std::invalid_argument& e) {
+    // "gain schedule: NAME ...": locate the error at NAME's line when the file has that key.
+    std::string what = e.what();
+    const std::string prefix = "gain schedule: ";
+    if (what.compare(0, prefix.size(), prefix) == 0) what = what.substr(prefix.size());
+    const std::string name = what.substr(0, what.find_first_of(" :"));
+    if (g.has(name)) g.fail(name, what.compare(0, name.size() + 2, name + ": ") ? what : what.substr(name.size() + 2));
+    control.fail("gains", what);
+  }
+}
+
+ControlConfig readControl(const TomlSection& s) {
+  ControlConfig c;
+  const long option = s.integer("option");
+  if (option != 1 && option != 2) s.fail("option", "must be 1 or 2");
+  c.option = static_cast<ControlOption>(option);
+  if (c.option == ControlOption::Two && s.has("notch")) s.fail("notch", "F_N exists in Option 1 only");
+  c.notch = pick(s, "notch", kNotch, NotchOption::A);
+  if (c.option == ControlOption::One && s.has("option2_printed_form"))
+    s.fail("option2_printed_form", "applies to Option 2 only");
+  c.option2_printed_form = flagOr(s, "option2_printed_form", false);
+  c.use_integral = flagOr(s, "use_integral", false);
+  c.actuator = flagOr(s, "actuator", true);
+  if (c.option2_printed_form && !c.actuator)
+    s.fail("actuator", "the printed Option 2 form (g4 Y'') without the actuator is an algebraic loop");
+  c.filters = readFilters(s.section("filters"), c.option, c.notch);
+  try {  // the factories' range checks (omega > 0, zeta >= 0)
+    c.option == ControlOption::One ? makeF_N(c.notch, c.filters) : makeF_pg(c.filters);
+    c.option == ControlOption::One ? makeF_rg1(c.filters) : makeF_rg2(c.filters);
+    makeF_a(c.filters);
+  } catch (const std::invalid_argument& e) {
+    s.fail("filters", e.what());
+  }
+  c.gains = readGains(s);
+  s.finish();
+  return c;
+}
+
+// ---------------- [stop], [aero] ----------------
+
+StopConfig readStop(const TomlSection& s, const RunCase& rc) {
+  StopConfig c;
+  c.enabled = flagOr(s, "enabled", true);
+  if (s.has("beta_max")) c.beta_max = s.quantity("beta_max", Kind::Angle);
+  if (!(c.beta_max > 0 && c.beta_max < M_PI / 2)) s.fail("beta_max", "must lie in (0, 90) deg");
+  c.impact = pick(s, "impact", kImpact, ImpactLaw::Seed);
+  c.release_eps = nonNegativeOr(s, "release_eps", 0.0);
+  const bool clampRun = rc.solver == SolverKind::Rkg && rc.rkg.rule == StopRule::clamp1967;
+  c.rule = pick(s, "rule", kStopEq, clampRun ? StopEquations::Clamp1967 : StopEquations::Event);
+  if (c.rule == StopEquations::Clamp1967 && !clampRun)
+    s.fail("rule", "\"1967-clamp\" is an RKG study mode: needs solver.kind = \"rkg\" and solver.rule = \"1967-clamp\"");
+  if (c.rule == StopEquations::Event && clampRun)
+    s.fail("rule", "\"event\" contradicts solver.rule = \"1967-clamp\" (use \"1967-clamp\" or omit the key)");
+  s.finish();
+  return c;
+}
+
+// Aero CSV: columns t [s], alpha_deg [deg], C_N [1], x_cp [m]; one row per grid point, rows ordered
+// by t, and within each t by alpha, every t with the same alpha list.
+AeroTable2D readAeroCsv(const std::string& csv) {
+  const std::vector<double> t = readCsvColumn(csv, "t"), a = readCsvColumn(csv, "alpha_deg"),
+                            cn = readCsvColumn(csv, "C_N"), xcp = readCsvColumn(csv, "x_cp");
+  std::vector<double> times, alphas;
+  for (std::size_t r = 0; r < t.size() && t[r] == t[0]; ++r) alphas.push_back(a[r] * M_PI / 180.0);
+  const std::size_t na = alphas.size();
+  if (na == 0 || t.size() % na != 0)
+    throw std::invalid_argument(csv + ": " + std::to_string(t.size()) + " rows do not form a grid of " +
+                                std::to_string(na) + " angles per time");
+  const auto nt = static_cast<Eigen::Index>(t.size() / na);
+  Eigen::MatrixXd CN(nt, static_cast<Eigen::Index>(na)), XCP(nt, static_cast<Eigen::Index>(na));
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    const std::size_t i = r / na, j = r % na;
+    if (j == 0) times.push_back(t[r]);
+    if (t[r] != times[i] || a[r] * M_PI / 180.0 != alphas[j])
+      throw std::invalid_argument(csv + ": data row " + std::to_string(r + 1) + " (t = " + text(t[r]) +
+                                  ", alpha_deg = " + text(a[r]) +
+                                  ") breaks the grid (rows by t, then the first time's alpha list)");
+    CN(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = cn[r];
+    XCP(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = xcp[r];
+  }
+  return AeroTable2D(times, alphas, CN, XCP);
+}
+
+AeroConfig readAero(const TomlSection& s, RunCase& rc) {
+  AeroConfig c;
+  c.nonlinear = flagOr(s, "nonlinear", false);
+  if (s.has("table")) {
+    rc.aero_table = existingFile(s, "table");
+    try {
+      c.table = readAeroCsv(rc.aero_table);
+    } catch (const std::exception& e) {  // InputError from the CSV reader or AeroTable2D's checks
+      s.fail("table", e.what());
+    }
+  } else if (c.nonlinear) {
+    s.fail("table", "missing key (nonlinear = true needs the C_N/x_cp table)");
+  }
+  if (s.has("alpha_up")) c.alpha_up = s.quantity("alpha_up", Kind::Angle);
+  if (s.has("alpha_down")) c.alpha_down = s.quantity("alpha_down", Kind::Angle);
+  if (!(c.alpha_down > 0 && c.alpha_down < c.alpha_up))
+    s.fail(s.has("alpha_down") ? "alpha_down" : "alpha_up", "need 0 < alpha_down < alpha_up (hysteresis)");
+  c.v_floor = positiveOr(s, "v_floor", c.v_floor);
+  s.finish();
+  return c;
+}
+
+// ---------------- [solver], [output] ----------------
+
+const std::set<std::string> kCvodeKeys{"method", "rtol", "atol", "max_order", "stald", "linear_solver",
+                                       "jacobian", "h0", "hmin", "hmax", "max_steps", "breakpoints"};
+const std::set<std::string> kRkgKeys{"dt", "rule", "form", "coefficients"};
+
+CvodeOptions readCvode(const TomlSection& s) {
+  CvodeOptions o;
+  o.method = pick(s, "method", kMethod, o.method);
+  o.rtol = positiveOr(s, "rtol", o.rtol);
+  if (s.isArray("atol")) {
+    o.atol_vec = s.numbers("atol");
+    if (o.atol_vec.empty()) s.fail("atol", "empty array");
+    for (double a : o.atol_vec)
+      if (!(a > 0)) s.fail("atol", "every entry must be > 0");
+  } else {
+    o.atol = positiveOr(s, "atol", o.atol);
+  }
+  const long qmax = o.method == CvodeMethod::bdf ? 5 : 12;
+  o.max_order = static_cast<int>(integerAtLeast(s, "max_order", 0, 0));
+  if (o.max_order > qmax) s.fail("max_order", "must be 0 (default) or 1.." + std::to_string(qmax) + " for this method");
+  o.stald = flagOr(s, "stald", false);
+  if (o.stald && o.method != CvodeMethod::bdf) s.fail("stald", "stability-limit detection applies to BDF only");
+  o.linear_solver = pick(s, "linear_solver", kLinSol, o.linear_solver);
+  o.jacobian = pick(s, "jacobian", kJac, o.jacobian);
+  if (o.linear_solver == LinearSolverKind::klu && o.jacobian != JacobianKind::analytic)
+    s.fail("linear_solver", "klu needs jacobian = \"analytic\" (CVODE has no sparse difference-quotient Jacobian)");
+  o.h0 = nonNegativeOr(s, "h0", 0.0);
+  o.hmin = nonNegativeOr(s, "hmin", 0.0);
+  o.hmax = nonNegativeOr(s, "hmax", 0.0);
+  if (o.hmax > 0 && o.hmin > o.hmax) s.fail("hmin", "exceeds hmax");
+  o.max_steps = integerAtLeast(s, "max_steps", o.max_steps, 1);
+  o.breakpoints = pick(s, "breakpoints", kBreak, o.breakpoints);
+  return o;
+}
+
+void readSolver(const TomlSection& s, RunCase& rc) {
+  rc.solver = pick(s, "kind", kSolver, SolverKind::Cvode);
+  const bool cvode = rc.solver == SolverKind::Cvode;
+  for (const std::string& k : cvode ? kRkgKeys : kCvodeKeys)
+    if (s.has(k)) s.fail(k, std::string("is ") + (cvode ? "an RKG" : "a CVODE") + " option, but solver.kind = \"" +
+                                (cvode ? "cvode" : "rkg") + "\"");
+  if (cvode) {
+    rc.cvode = readCvode(s);
+    rc.options.accel = AccelMethod::LU;
+  } else {
+    rc.rkg.dt = s.number("dt");
+    if (!(rc.rkg.dt > 0)) s.fail("dt", "must be > 0");
+    rc.rkg.rule = pick(s, "rule", kRule, StopRule::held);
+    rc.rkg.form = pick(s, "form", kForm, RkgForm::gill);
+    rc.rkg_coefficients = pick(s, "coefficients", kCoef, RkgCoefficients::Exact);
+    rc.options.accel =
+        rc.rkg_coefficients == RkgCoefficients::Exact ? AccelMethod::CascadeExact : AccelMethod::CascadeTables;
+  }
+  rc.options.coefficient_breaks = flagOr(s, "coefficient_breaks", true);
+  rc.options.wind_breaks = flagOr(s, "wind_breaks", true);
+  s.finish();
+}
+
+void readOutput(const TomlSection& s, RunCase& rc) {
+  DriverOptions& d = rc.driver;
+  d.t0 = rc.t0;
+  d.t_final = rc.t_final;
+  d.dt_out = nonNegativeOr(s, "dt_out", 0.0);
+  d.sample_steps = flagOr(s, "sample_steps", false);
+  if (rc.solver == SolverKind::Rkg)
+    for (const char* k : {"chatter_max_events", "chatter_window"})
+      if (s.has(k)) s.fail(k, "is a CVODE driver option, but solver.kind = \"rkg\"");
+  d.chatter_max_events = static_cast<int>(integerAtLeast(s, "chatter_max_events", d.chatter_max_events, 1));
+  d.chatter_window = positiveOr(s, "chatter_window", d.chatter_window);
+  d.max_switches_per_instant =
+      static_cast<int>(integerAtLeast(s, "max_switches_per_instant", d.max_switches_per_instant, 1));
+  rc.eigen_dt = nonNegativeOr(s, "eigen_dt", 0.0);
+  if (rc.solver == SolverKind::Rkg) {
+    RkgOptions& r = rc.rkg;
+    r.t_end = rc.t_final;
+    r.max_transitions_per_instant = d.max_switches_per_instant;
+    r.output_dt = d.sample_steps ? 0.0 : d.dt_out;  // output_dt = 0: a sample every step
+    const double m = std::round(r.output_dt / r.dt);
+    if (r.output_dt > 0 && (m < 1 || std::abs(m * r.dt - r.output_dt) > 1e-9 * r.output_dt))
+      s.fail("dt_out", "must be a multiple of solver.dt (" + text(r.dt) + " s) with the RKG solver");
+  }
+  s.finish();
+}
+
+// ---------------- top level ----------------
+
+void readTimes(const TomlSection& root, RunCase& rc) {
+  rc.t0 = numberOr(root, "t0", 0.0);
+  if (rc.t0 < 0) root.fail("t0", "must be >= 0 (flight time)");
+  rc.t_final = numberOr(root, "t_final", 0.0);
+  if (root.has("t_final") && !(rc.t_final > rc.t0))
+    root.fail("t_final", "must be > t0 = " + text(rc.t0) + " s");
+}
+
+InitialState readInitial(const toml::table& doc, const TomlSection& root) {
+  InitialState st;
+  if (!root.has("initial")) return st;
+  const TomlSection s = root.section("initial");
+  for (const auto& [k, n] : *doc.get("initial")->as_table()) st.values[std::string(k.str())] = s.number(std::string(k.str()));
+  return st;
+}
+
+// ---------------- attributes ----------------
+
+std::string text(double v) {
+  std::ostringstream os;
+  os.precision(15);
+  os << v;
+  if (std::stod(os.str()) != v && std::isfinite(v)) {  // 15 digits do not round-trip: use 17
+    os.str("");
+    os.precision(17);
+    os << v;
+  }
+  return os.str();
+}
+
+std::string text(bool b) { return b ? "true" : "false"; }
+
+std::string text(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + text(v[i]);
+  return s + "]";
+}
+
+void controlAttributes(const ControlConfig& c, std::map<std::string, std::string>& a) {
+  a["control.option"] = std::to_string(static_cast<int>(c.option));
+  a["control.notch"] = nameOf(kNotch, c.notch);
+  a["control.use_integral"] = text(c.use_integral);
+  a["control.option2_printed_form"] = text(c.option2_printed_form);
+  a["control.actuator"] = text(c.actuator);
+  for (const FilterKey& k : kFilterKeys)
+    a[std::string("control.filters.") + k.key] = text(c.filters.*k.member);
+  const GP& p = c.gains.params();
+  for (const GainKey& k : kGainKeys) a[std::string("control.gains.") + k.key] = text(p.*k.member);
+  a["control.gains.a2_equals_a0"] = text(p.a2_equals_a0);
+}
+
+}  // namespace
+
+RunCase readRunCase(const std::string& file) {
+  const toml::table doc = parseTomlFile(file);
+  const TomlSection root(doc, file, "");
+  RunCase rc;
+  rc.file = file;
+  rc.vehicle = existingFile(root, "vehicle");
+  rc.variant = pick(root, "variant", kVariant, Variant::Resolved);
+  rc.interp = pick(root, "interp", kInterp, Interp::Linear);
+  readTimes(root, rc);
+  readSolver(optionalSection(root, "solver"), rc);  // first: [stop] and [output] depend on it
+  rc.control = readControl(root.section("control"));
+  rc.stop = readStop(optionalSection(root, "stop"), rc);
+  rc.aero = readAero(optionalSection(root, "aero"), rc);
+  if (root.has("wind")) {
+    root.section("wind");  // marks the key, checks it is a table
+    rc.wind = parseWindCase(*doc.get("wind")->as_table(), file);
+    if (rc.wind.kind != "none" && !fs::is_regular_file(rc.wind.profile_file))
+      optionalSection(root, "wind").fail("profile", "file not found: " + rc.wind.profile_file);
+  }
+  rc.initial = readInitial(doc, root);
+  readOutput(optionalSection(root, "output"), rc);
+  root.finish();
+  return rc;
+}
+
+std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
+  std::map<std::string, std::string> a;
+  a["case.file"] = c.file;
+  a["vehicle"] = c.vehicle;
+  a["variant"] = nameOf(kVariant, c.variant);
+  a["interp"] = nameOf(kInterp, c.interp);
+  a["t0"] = text(c.t0);
+  a["t_final"] = text(c.t_final);
+  controlAttributes(c.control, a);
+  a["stop.enabled"] = text(c.stop.enabled);
+  a["stop.beta_max"] = text(c.stop.beta_max);
+  a["stop.impact"] = nameOf(kImpact, c.stop.impact);
+  a["stop.release_eps"] = text(c.stop.release_eps);
+  a["stop.rule"] = nameOf(kStopEq, c.stop.rule);
+  a["aero.nonlinear"] = text(c.aero.nonlinear);
+  a["aero.table"] = c.aero_table;
+  a["aero.alpha_up"] = text(c.aero.alpha_up);
+  a["aero.alpha_down"] = text(c.aero.alpha_down);
+  a["aero.v_floor"] = text(c.aero.v_floor);
+  a["wind.kind"] = c.wind.kind;
+  a["wind.profile"] = c.wind.profile_file;
+  a["wind.envelope"] = c.wind.envelope;
+  a["wind.trigger"] = toString(c.wind.trigger);
+  a["wind.h_ref"] = text(c.wind.h_ref);
+  a["wind.plane"] = toString(c.wind.plane);
+  a["wind.azimuth_deg"] = text(c.wind.azimuth_deg);
+  a["wind.sign"] = text(c.wind.sign);
+  for (const auto& [name, v] : c.initial.values) a["initial." + name] = text(v);
+  a["solver.kind"] = nameOf(kSolver, c.solver);
+  a["solver.accel"] = nameOf(kAccel, c.options.accel);
+  a["solver.coefficient_breaks"] = text(c.options.coefficient_breaks);
+  a["solver.wind_breaks"] = text(c.options.wind_breaks);
+  if (c.solver == SolverKind::Cvode) {
+    const CvodeOptions& o = c.cvode;
+    a["solver.method"] = nameOf(kMethod, o.method);
+    a["solver.rtol"] = text(o.rtol);
+    a["solver.atol"] = o.atol_vec.empty() ? text(o.atol) : text(o.atol_vec);
+    a["solver.max_order"] = std::to_string(o.max_order);
+    a["solver.stald"] = text(o.stald);
+    a["solver.linear_solver"] = nameOf(kLinSol, o.linear_solver);
+    a["solver.jacobian"] = nameOf(kJac, o.jacobian);
+    a["solver.h0"] = text(o.h0);
+    a["solver.hmin"] = text(o.hmin);
+    a["solver.hmax"] = text(o.hmax);
+    a["solver.max_steps"] = std::to_string(o.max_steps);
+    a["solver.breakpoints"] = nameOf(kBreak, o.breakpoints);
+  } else {
+    a["solver.dt"] = text(c.rkg.dt);
+    a["solver.rule"] = nameOf(kRule, c.rkg.rule);
+    a["solver.form"] = nameOf(kForm, c.rkg.form);
+    a["solver.coefficients"] = nameOf(kCoef, c.rkg_coefficients);
+    a["solver.output_dt"] = text(c.rkg.output_dt);
+  }
+  a["output.dt_out"] = text(c.driver.dt_out);
+  a["output.sample_steps"] = text(c.driver.sample_steps);
+  a["output.chatter_max_events"] = std::to_string(c.driver.chatter_max_events);
+  a["output.chatter_window"] = text(c.driver.chatter_window);
+  a["output.max_switches_per_instant"] = std::to_string(c.driver.max_switches_per_instant);
+  a["output.eigen_dt"] = text(c.eigen_dt);
+  return a;
+}
+
+}  // namespace lvsim
