@@ -43,6 +43,15 @@ def h5_attrs(obj):
     return {k: plain(v) for k, v in obj.attrs.items() if k not in HIDDEN}
 
 
+def same_value(a, b):
+    """Equality in which NaN equals NaN (a run file stores failure_time = NaN when nothing failed)."""
+    if isinstance(a, float) and isinstance(b, float) and np.isnan(a) and np.isnan(b):
+        return True
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same_value(x, y) for x, y in zip(a, b))
+    return a == b
+
+
 def compare_attrs(where, expected, got):
     got = {k: v for k, v in got.items() if k not in HIDDEN}
     if set(expected) != set(got):
@@ -50,7 +59,7 @@ def compare_attrs(where, expected, got):
     for k in set(expected) & set(got):
         if isinstance(got[k], bytes):
             fail(where, f"attribute {k!r} came back as bytes {got[k]!r}, not str")
-        elif plain(got[k]) != expected[k]:
+        elif not same_value(plain(got[k]), expected[k]):
             fail(where, f"attribute {k!r} = {plain(got[k])!r}, stored {expected[k]!r}")
 
 

@@ -513,6 +513,11 @@ void H5Writer::setInt8ArrayAttr(const std::string& object, const std::string& na
   setArrayAttrImpl(object, name, values);
 }
 
+void H5Writer::setInt32ArrayAttr(const std::string& object, const std::string& name,
+                                 const std::vector<std::int32_t>& values) {
+  setArrayAttrImpl(object, name, values);
+}
+
 // The templates the header's integer overloads call.
 #define LVSIM_H5_INSTANTIATE(T)                                                                           \
   template void H5Writer::writeScaleImpl(const std::string&, const std::string&, const std::vector<T>&,   \

@@ -104,6 +104,8 @@ class H5Writer {
   // For CF flag_values, which must have the type of their int8 variable.
   void setInt8ArrayAttr(const std::string& object, const std::string& name,
                         const std::vector<std::int8_t>& values);
+  void setInt32ArrayAttr(const std::string& object, const std::string& name,
+                         const std::vector<std::int32_t>& values);
 
  private:
   struct Attachment {
