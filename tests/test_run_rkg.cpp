@@ -17,8 +17,8 @@ namespace {
 // q = 35 kPa peak: time-varying coefficient tables, a calm atmosphere and an initial attitude error.
 RunCase smallCase(SolverKind solver, RkgCoefficients coefficients) {
   RunCase c;
-  c.file = std::string(LVSIM_SOURCE_DIR) + "/tests/data/case_code.toml";  // base for relative paths only
-  c.vehicle = "vehicle_small.toml";
+  c.file = "(built in test_run_rkg.cpp)";
+  c.vehicle = std::string(LVSIM_SOURCE_DIR) + "/tests/data/vehicle_small.toml";
   c.t0 = 40, c.t_final = 42;
   c.control.filters = test::syntheticFilters();
   c.control.gains = GainSchedule(test::constantGains(0.9, 0.69, 0.0, 0.0, 0.0));

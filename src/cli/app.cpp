@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/cmd_compare.hpp"
 #include "cli/cmd_data.hpp"
+#include "cli/cmd_run.hpp"
 #include "cli/cmd_wind.hpp"
 #include "lvsim/version.hpp"
 
@@ -14,6 +16,8 @@ int runCli(int argc, char** argv) {
   app.set_version_flag("--version", std::string("lvsim ") + kVersion + " (git " + kGitCommit + ")");
   app.require_subcommand(1);
   addDataCommand(app, argc, argv);
+  addRunCommand(app, argc, argv);
+  addCompareCommand(app, argc, argv);
   addWindCommand(app);
   try {
     app.parse(argc, argv);

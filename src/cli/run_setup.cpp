@@ -1,18 +1,11 @@
 #include "cli/run_setup.hpp"
 
-#include <filesystem>
-
 #include "io/errors.hpp"
 #include "io/vehicle_toml.hpp"
 
 namespace lvsim {
 
 namespace {
-
-std::string resolve(const std::string& base_file, const std::string& path) {
-  const std::filesystem::path p(path);
-  return p.is_absolute() ? path : (std::filesystem::path(base_file).parent_path() / p).string();
-}
 
 // The reference trajectory the wind angle is evaluated along: the Data Program's nodes.
 ReferenceTrajectory trajectoryOf(const DataProgramResult& r) {
@@ -45,7 +38,7 @@ Table1D windAngle(const RunCase& c, const DataProgramResult& r, std::string& des
 RunSetup buildRun(const RunCase& c) {
   RunSetup s;
   s.run_case = c;
-  const std::string vehicle_file = resolve(c.file, c.vehicle);
+  const std::string& vehicle_file = c.vehicle;  // readRunCase resolved it against the case file
   s.input_files = {c.file, vehicle_file};
   const VehicleDescription v = readVehicleToml(vehicle_file);
   try {
