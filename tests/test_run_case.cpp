@@ -39,12 +39,12 @@ class TempCase {
 
 const std::string kFilters = R"(
 [control.filters]
-zeta1 = 0.2
-omega1 = { value = 60.0, units = "rad/s" }
+zeta1 = 0.1
+omega1 = { value = 6.8, units = "rad/s" }
 zeta2 = 0.7
-omega2 = { value = 60.0, units = "rad/s" }
+omega2 = { value = 6.8, units = "rad/s" }
 zeta3 = 0.7
-omega3 = { value = 50.0, units = "rad/s" }
+omega3 = { value = 4.0, units = "rad/s" }
 omega_r1 = { value = 100.0, units = "rad/s" }
 omega_r2 = { value = 50.0, units = "rad/s" }
 omega_a = { value = 50.0, units = "rad/s" }
@@ -69,7 +69,7 @@ TEST(RunCase, SaturnReferenceCase) {
   EXPECT_EQ(c.t_final, 161.63);
   EXPECT_EQ(c.control.option, ControlOption::One);
   EXPECT_EQ(c.control.notch, NotchOption::A);
-  EXPECT_DOUBLE_EQ(c.control.filters.omega3, 50.0);
+  EXPECT_DOUBLE_EQ(c.control.filters.omega3, 4.0);
   // AS-506 steps: exact values (piecewise constant, no arithmetic), switches right-continuous.
   const GainSchedule& g = c.control.gains;
   EXPECT_EQ(g.evaluate(105.62).a0, 0.90);
@@ -122,7 +122,7 @@ TEST(RunCase, AttributesRoundTrip) {
   EXPECT_EQ(std::stod(a.at("t0")), c.t0);
   EXPECT_EQ(std::stod(a.at("t_final")), 161.63);
   EXPECT_EQ(std::stod(a.at("stop.beta_max")), c.stop.beta_max);
-  EXPECT_EQ(std::stod(a.at("control.filters.omega1")), 60.0);
+  EXPECT_EQ(std::stod(a.at("control.filters.omega1")), 6.8);
   EXPECT_EQ(a.at("control.filters.zeta5"), "nan");  // not given
   EXPECT_EQ(std::stod(a.at("control.gains.a_o1")), 0.45);
   EXPECT_EQ(std::stod(a.at("control.gains.TGC2")), 130.63);

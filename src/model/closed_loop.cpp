@@ -245,6 +245,7 @@ ClosedLoopVehicle::ClosedLoopVehicle(CoefficientTable coefficients, ControlConfi
       aero_(std::move(aero)),
       alpha_w_(std::move(alpha_w)),
       options_(options),
+      gain_breaks_(control_.gains.breakpoints()),
       cache_t_(std::numeric_limits<double>::quiet_NaN()) {
   if (!(stop_.release_eps >= 0)) throw std::invalid_argument("stop: release_eps must be >= 0");
   if (!(stop_.beta_max > 0)) throw std::invalid_argument("stop: beta_max must be > 0");
@@ -375,7 +376,7 @@ void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, con
                                  double* ydot) {
   updateCoefficients(t);
   const Section2& c = c_;
-  const Gains g = control_.gains.evaluate(t);
+  const Gains g = gainsAt(t);
   const Vec9 q = Eigen::Map<const Vec9>(y), qd = Eigen::Map<const Vec9>(y + kDof);
   const bool one = control_.option == ControlOption::One;
   const double z_I = lay_.z_I >= 0 ? y[lay_.z_I] : 0.0;
@@ -619,6 +620,13 @@ void ClosedLoopVehicle::setMode(int m) {
     throw std::invalid_argument("closed loop: invalid mode " + std::to_string(m));
   gimbal_ = static_cast<GimbalMode>(g);
   aero_table_active_ = aero;
+}
+
+// A gain switch that ends the current segment is seen from the left: the smooth extension of the
+// segment's own piece (an integrator stopping exactly at the switch must not see the new gains).
+Gains ClosedLoopVehicle::gainsAt(double t) const {
+  const bool ends_segment = t > segment_t0_ && std::binary_search(gain_breaks_.begin(), gain_breaks_.end(), t);
+  return ends_segment ? control_.gains.leftLimit(t) : control_.gains.evaluate(t);
 }
 
 std::vector<double> ClosedLoopVehicle::breakpoints(double t0, double t1) const {

@@ -17,6 +17,7 @@
 //
 // Not thread-safe: the interpolated coefficients of the last time are cached.
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -159,6 +160,7 @@ class ClosedLoopVehicle : public HybridOde {
   bool checkModeExit(double t, Eigen::VectorXd& y, EventRecord& ev) override;
   bool postStep(double t, Eigen::VectorXd& y) override;
 
+  void beginSegment(double t0) override { segment_t0_ = t0; }
   int mode() const override { return stopSide(gimbal_) + (aero_table_active_ ? 3 : 0); }
   void setMode(int mode) override;
   GimbalMode gimbalMode() const { return gimbal_; }
@@ -203,6 +205,7 @@ class ClosedLoopVehicle : public HybridOde {
   void contact(double t, Eigen::VectorXd& y, int s, EventRecord& ev);
   void release(double t, Eigen::VectorXd& y, EventRecord& ev);
   double absAlpha(double t, const double* y);
+  Gains gainsAt(double t) const;
 
   CoefficientTable table_;
   ControlConfig control_;
@@ -215,6 +218,8 @@ class ClosedLoopVehicle : public HybridOde {
   Layout lay_;
   int n_ = 0;
   GimbalMode gimbal_ = GimbalMode::Free;
+  double segment_t0_ = std::numeric_limits<double>::infinity();  // no segment: right values
+  std::vector<double> gain_breaks_;
   bool aero_table_active_ = false;
   // Cache of the coefficients at cache_t_.
   double cache_t_;

@@ -55,6 +55,11 @@ class HybridOde {
   // if y was changed. No other integrator calls it.
   virtual bool postStep(double /*t*/, Eigen::VectorXd& /*y*/) { return false; }
 
+  // A new integration segment starts at t0 (at the start, after an event or a breakpoint). Until
+  // the next segment the model extends each time discontinuity smoothly from the left: an RHS
+  // evaluated exactly at a breakpoint that ends the segment uses the old piece.
+  virtual void beginSegment(double /*t0*/) {}
+
   virtual int mode() const { return 0; }
   virtual void setMode(int /*mode*/) {}
 

@@ -265,6 +265,7 @@ void Run::restart(double t, const Eigen::VectorXd& y) {
     return;
   }
   while (stops_[next_stop_] <= t + tol) ++next_stop_;
+  model_.beginSegment(t);
   integ_->reinit(t, y);
   integ_->setStopTime(stops_[next_stop_]);
   segment_open_ = true;
@@ -291,6 +292,7 @@ HybridResult Run::go(const Eigen::VectorXd& y0) {
     Eigen::VectorXd y = y0;
     const int mode0 = model_.mode();
     const auto evs = settle(t0, y);
+    model_.beginSegment(t0);
     integ_ = std::make_unique<CvodeIntegrator>(model_, opt_, t0, y);
     segment_open_ = true;
     integ_->setStopTime(stops_[0]);

@@ -362,6 +362,7 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
                           "witness_evals", "post_step_changes"})
     stats_[key] = 0;
   double t = t0;
+  model_.beginSegment(t);
   sample(t, y, model_.mode(), false);
   settle(t, y);  // the initial mode may already be left at t0
   long n = 0;  // index of the last grid point reached
@@ -378,7 +379,10 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
       break;
     }
     t = stepWithEvents(t, target, on_bp, y);
-    if (on_bp && t == target) stats_["breakpoints"] += 1;
+    if (on_bp && t == target) {
+      stats_["breakpoints"] += 1;
+      model_.beginSegment(t);  // the next step starts on the new side of the discontinuity
+    }
     if (t == t_grid) {
       ++n;
       if (n % every == 0 || t >= opt_.t_end) sample(t, y, model_.mode(), false);
