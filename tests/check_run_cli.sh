@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# lvsim run end to end on the small test case: both integrator paths write run files that h5py and
+# xarray (both engines) open; the summed statistics equal the per-segment ones; lvsim compare agrees
+# within the CVODE tolerance; a forced solver failure exits 3 and keeps a file marked "failed".
+set -u
+lvsim=$1; src=$2
+py=/usr/bin/python3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$lvsim" run "$src/tests/data/case_small.toml" -o "$tmp/cvode.h5" || fail "cvode run"
+"$lvsim" run "$src/tests/data/case_small.toml" -o "$tmp/rkg.h5" --solver rkg --dt 0.001 || fail "rkg run"
+for f in cvode rkg; do
+  $py "$src/tests/h5_open_check.py" "$tmp/$f.h5" --require trajectory:time --require events:event \
+    --require solver:segment > "$tmp/$f.log" 2>&1 || { cat "$tmp/$f.log"; fail "$f.h5 does not open cleanly"; }
+done
+
+$py - "$tmp/cvode.h5" <<'PY' || fail "statistics"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+s = f["solver"]
+for key in ["steps", "rhs_evals", "rhs_evals_ls", "jac_evals", "lin_setups", "err_test_fails", "root_evals"]:
+    total, per_segment = float(s.attrs[key]), float(np.nansum(s[key][:]))
+    assert total == per_segment, (key, total, per_segment)
+assert s.attrs["n_segments"] == len(s["segment"][:]) > 1, "expected several ReInit segments"
+status = f.attrs["status"]
+assert (status.decode() if isinstance(status, bytes) else status) == "ok"
+print("statistics: summed over", len(s["segment"][:]), "segments, equal to the per-segment sums")
+PY
+
+# The case's CVODE rtol is 1e-6: the paths agree to well within 1e-3 of each state's peak.
+"$lvsim" compare "$tmp/rkg.h5" "$tmp/cvode.h5" --vars beta,phi,Y,eta_1,Ys_1 --tol 1e-3 > "$tmp/cmp.txt" \
+  || { cat "$tmp/cmp.txt"; fail "compare"; }
+
+"$lvsim" run "$src/tests/data/case_fail.toml" -o "$tmp/fail.h5" 2> "$tmp/err"; rc=$?
+[ $rc -eq 3 ] || fail "forced failure exit code $rc (expected 3)"
+[ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "failure message is not one line: $(cat "$tmp/err")"
+grep -q "case_fail.toml" "$tmp/err" || fail "failure message does not name the case: $(cat "$tmp/err")"
+$py - "$tmp/fail.h5" <<'PY' || fail "failed-run file"
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+txt = lambda v: v.decode() if isinstance(v, bytes) else str(v)
+assert txt(f.attrs["status"]) == "failed"
+assert txt(f.attrs["failure_flag"]) == "CV_TOO_MUCH_WORK", txt(f.attrs["failure_flag"])
+assert len(f["trajectory/time"][:]) >= 1 and txt(f.attrs["failure_worst"]).strip()
+print("failed run kept:", len(f["trajectory/time"][:]), "samples;", txt(f.attrs["status_message"]))
+PY
+ls "$tmp" | grep -q tmp && fail "temporary file left behind"
+echo "ok"
