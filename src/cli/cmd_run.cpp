@@ -13,7 +13,7 @@ namespace lvsim {
 namespace {
 
 struct RunArgs {
-  std::string case_file, output, solver, breakpoints;
+  std::string case_file, output, solver, method, breakpoints;
   double dt = 0, rtol = 0;
 };
 
@@ -21,6 +21,9 @@ struct RunArgs {
 void applyOverrides(const RunArgs& a, RunCase& c) {
   if (a.solver == "cvode") c.solver = SolverKind::Cvode;
   if (a.solver == "rkg") c.solver = SolverKind::Rkg;
+  if (a.method == "bdf") c.cvode.method = CvodeMethod::bdf;
+  if (a.method == "adams") c.cvode.method = CvodeMethod::adams;
+  if (c.cvode.method == CvodeMethod::adams) c.cvode.stald = false;  // STALD is a BDF option
   if (a.dt > 0) c.rkg.dt = a.dt;
   if (a.rtol > 0) c.cvode.rtol = a.rtol;
   if (a.breakpoints == "ignore") c.cvode.breakpoints = BreakpointPolicy::ignore;
@@ -129,6 +132,7 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   sub->add_option("case", args->case_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
   sub->add_option("-o,--output", args->output, "HDF5 run file")->required();
   sub->add_option("--solver", args->solver, "override the case's solver")->check(CLI::IsMember({"cvode", "rkg"}));
+  sub->add_option("--method", args->method, "override the CVODE method")->check(CLI::IsMember({"bdf", "adams"}));
   sub->add_option("--dt", args->dt, "RKG step (s)")->check(CLI::PositiveNumber);
   sub->add_option("--rtol", args->rtol, "CVODE relative tolerance")->check(CLI::PositiveNumber);
   sub->add_option("--breakpoints", args->breakpoints, "CVODE breakpoint policy")

@@ -26,10 +26,10 @@ Table1D windAngle(const RunCase& c, const DataProgramResult& r, std::string& des
   const WindSetup setup = buildWindSetup(c.wind, &traj);
   description = setup.description;
   const WindExcitation ex = makeWindExcitation(c.wind, setup, traj);
-  // alpha_w on a 0.1 s grid plus every profile breakpoint (alphaWTable adds them).
+  // alpha_w at the Data Program nodes (V, chi_c and altitude are linear between them) plus every
+  // profile breakpoint crossed (alphaWTable adds them): knots that are breakpoints anyway.
   std::vector<double> times;
-  for (double t = traj.tBegin(); t < traj.tEnd(); t += 0.1) times.push_back(t);
-  times.push_back(traj.tEnd());
+  for (const PhysicalPoint& p : r.points) times.push_back(p.t);
   return ex.alphaWTable(times);
 }
 

@@ -146,6 +146,10 @@ class RkgRun {
   double gridTime(long n) const { return t0_ + static_cast<double>(n) * opt_.dt; }
   void checkOptions(double t0, const Eigen::VectorXd& y) const;
   void sample(double t, const Eigen::VectorXd& y, int mode, bool is_event) {
+    // An event's after-sample already carries the state at its time: no second grid sample there
+    // (readers split the trajectory at before/after pairs and expect no other repeated time).
+    if (!is_event && t == last_event_sample_t_) return;
+    if (is_event) last_event_sample_t_ = t;
     if (on_sample_) on_sample_(t, y, mode, is_event);
   }
   Eigen::VectorXd witnessValues(double t, const Eigen::VectorXd& y);
@@ -166,6 +170,7 @@ class RkgRun {
   RkgStepper stepper_;
   RkgRhs f_;
   double t0_ = 0, min_step_ = 0;
+  double last_event_sample_t_ = std::numeric_limits<double>::quiet_NaN();
   StatMap stats_;
 };
 
