@@ -18,7 +18,7 @@ int runCli(int argc, char** argv) {
   addDataCommand(app, argc, argv);
   addRunCommand(app, argc, argv);
   addCompareCommand(app, argc, argv);
-  addWindCommand(app);
+  addWindCommand(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -6,6 +6,9 @@
 #include <memory>
 #include <optional>
 
+#include "cli/provenance.hpp"
+#include "io/h5file.hpp"
+#include "io/vehicle_toml.hpp"
 #include "io/wind_io.hpp"
 
 namespace lvsim {
@@ -14,7 +17,7 @@ namespace {
 
 struct WindOptions {
   std::string profile, kind, envelope = "annual", trigger = "max_qalpha", plane = "pitch";
-  std::string trajectory, interp = "linear", what, out;
+  std::string trajectory, vehicle, interp = "linear", what, out, h5;
   double h_ref_km = std::nan(""), azimuth = std::nan(""), dt = 0.0;
   int sign = 1;
 };
@@ -28,7 +31,50 @@ std::vector<double> sampleTimes(const ReferenceTrajectory& tr, double dt) {
   return t;
 }
 
-void runWind(const WindOptions& o) {
+// The reference trajectory of a vehicle description: its tables at the Data Program nodes.
+ReferenceTrajectory vehicleTrajectory(const std::string& file, Interp interp) {
+  const VehicleDescription v = readVehicleToml(file);
+  std::vector<double> h, V, M, q, chi;
+  for (double t : v.nodes) {
+    h.push_back(v.altitude(t)), V.push_back(v.V(t)), M.push_back(v.mach(t)), q.push_back(v.q(t));
+    chi.push_back(v.chi_c(t));
+  }
+  return ReferenceTrajectory::fromColumns(v.nodes, h, V, M, q, chi, interp);
+}
+
+// HDF5 output: /profile (altitude scale) and, with a trajectory, /alpha_w (time scale).
+void writeWindH5(const std::string& path, const WindSetup& s, const WindExcitation* w, const Table1D* alpha,
+                 const ProvenanceAttrs& prov) {
+  H5Writer out(path);
+  for (const auto& [k, v] : prov) out.setStringAttr("/", k, v);
+  out.setStringAttr("/", "wind", s.description);
+  out.setIntAttr("/", "placeholder", s.placeholder ? 1 : 0);
+  const auto& h = s.profile.speed.x();
+  out.writeScale("profile", "altitude", h, "m", "altitude");
+  out.writeSeries("profile", "speed", "altitude", s.profile.speed.y(), "m/s", "wind speed");
+  if (s.profile.hasDirection()) {
+    std::vector<double> dir;
+    for (double x : h) dir.push_back(s.profile.directionFromAt(x));
+    out.writeSeries("profile", "direction_from", "altitude", dir, "deg", "wind direction (from, meteorological)");
+  }
+  if (w && alpha) {
+    const auto& t = alpha->x();
+    std::vector<double> alt, V, chi, Vw;
+    for (double x : t) {
+      alt.push_back(w->trajectory().altitude(x)), V.push_back(w->trajectory().V(x));
+      chi.push_back(w->trajectory().chi_c(x)), Vw.push_back(w->windComponent(alt.back()));
+    }
+    out.writeScale("alpha_w", "time", t, "s", "flight time");
+    out.writeSeries("alpha_w", "altitude", "time", alt, "m", "altitude of the reference trajectory");
+    out.writeSeries("alpha_w", "V", "time", V, "m/s", "reference speed");
+    out.writeSeries("alpha_w", "chi_c", "time", chi, "rad", "commanded pitch attitude from vertical");
+    out.writeSeries("alpha_w", "V_w", "time", Vw, "m/s", "wind component in the plane of the run");
+    out.writeSeries("alpha_w", "alpha_w", "time", alpha->y(), "rad", "wind angle");
+  }
+  out.commit();
+}
+
+void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
   WindCase c;
   const bool csv = o.profile.size() >= 4 && o.profile.compare(o.profile.size() - 4, 4, ".csv") == 0;
   c.kind = !o.kind.empty() ? o.kind : csv ? "measured" : "synthetic";
@@ -42,8 +88,10 @@ void runWind(const WindOptions& o) {
   if (c.kind != "none" && c.profile_file.empty()) throw std::invalid_argument("--profile is required");
 
   std::optional<ReferenceTrajectory> traj;
-  if (!o.trajectory.empty())
-    traj = readTrajectoryCsv(o.trajectory, o.interp == "cubic" ? Interp::Cubic : Interp::Linear);
+  const Interp interp = o.interp == "cubic" ? Interp::Cubic : Interp::Linear;
+  if (!o.trajectory.empty() && !o.vehicle.empty()) throw std::invalid_argument("give --trajectory or --vehicle, not both");
+  if (!o.trajectory.empty()) traj = readTrajectoryCsv(o.trajectory, interp);
+  if (!o.vehicle.empty()) traj = vehicleTrajectory(o.vehicle, interp);
   const WindSetup s = buildWindSetup(c, traj ? &*traj : nullptr);
   if (s.placeholder)
     std::cerr << "lvsim wind: WARNING: " << c.profile_file << " is flagged placeholder (not criteria data)\n";
@@ -58,21 +106,24 @@ void runWind(const WindOptions& o) {
   std::ostream& os = o.out.empty() ? std::cout : file;
   if (what == "profile") {
     writeWindProfileCsv(os, s.profile, comments);
+    if (!o.h5.empty()) writeWindH5(o.h5, s, nullptr, nullptr, prov);
   } else {
-    if (!traj) throw std::invalid_argument("--what alpha needs --trajectory");
+    if (!traj) throw std::invalid_argument("--what alpha needs --trajectory or --vehicle");
     const WindExcitation w = makeWindExcitation(c, s, *traj);
     comments.push_back("plane " + toString(c.plane) + ", sign " + std::to_string(o.sign) +
                        "; alpha_w = atan2(V_w cos chi_c, V - V_w sin chi_c) (pitch), atan2(V_w, V) (yaw)");
-    writeAlphaWCsv(os, w, w.alphaWTable(sampleTimes(*traj, o.dt)), comments);
+    const Table1D alpha = w.alphaWTable(sampleTimes(*traj, o.dt));
+    writeAlphaWCsv(os, w, alpha, comments);
+    if (!o.h5.empty()) writeWindH5(o.h5, s, &w, &alpha, prov);
   }
   if (!os) throw std::runtime_error("write failed");
 }
 
 }  // namespace
 
-void addWindCommand(CLI::App& app) {
+void addWindCommand(CLI::App& app, int argc, char** argv) {
   auto o = std::make_shared<WindOptions>();
-  CLI::App* w = app.add_subcommand("wind", "Wind profile and the wind angle alpha_w(t) (CSV output)");
+  CLI::App* w = app.add_subcommand("wind", "Wind profile and the wind angle alpha_w(t) (CSV, optionally HDF5)");
   w->add_option("--profile", o->profile, "Synthetic data file (.toml) or measured profile (.csv)");
   w->add_option("--kind", o->kind, "synthetic | reversed_shear | measured | none (default: by file extension)")
       ->check(CLI::IsMember({"synthetic", "reversed_shear", "measured", "none"}));
@@ -91,9 +142,14 @@ void addWindCommand(CLI::App& app) {
       ->check(CLI::IsMember({"profile", "alpha"}));
   w->add_option("--dt", o->dt, "alpha_w sample step (s); default: the trajectory's times");
   w->add_option("-o,--out", o->out, "Output CSV (default: stdout)");
-  w->callback([o]() {
+  w->add_option("--vehicle", o->vehicle, "Reference trajectory from a vehicle description (TOML) instead of --trajectory");
+  w->add_option("--h5", o->h5, "Also write the profile (and alpha_w) as HDF5");
+  w->callback([o, argc, argv]() {
     try {
-      runWind(*o);
+      std::vector<std::string> inputs;
+      for (const std::string& f : {o->profile, o->vehicle, o->trajectory})
+        if (!f.empty()) inputs.push_back(f);
+      runWind(*o, makeProvenance(argc, argv, inputs));
     } catch (const std::exception& e) {
       std::cerr << "lvsim wind: error: " << e.what() << '\n';
       throw CLI::RuntimeError(1);
