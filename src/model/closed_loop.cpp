@@ -284,29 +284,28 @@ ClosedLoopVehicle::ClosedLoopVehicle(CoefficientTable coefficients, ControlConfi
   work_ = Eigen::VectorXd::Zero(n_);
 }
 
-std::vector<std::string> ClosedLoopVehicle::stateNames() const {
-  std::vector<std::string> names = {"beta", "Y", "phi", "eta_1", "eta_2", "eta_3", "Ys_1", "Ys_2", "Ys_3"};
+void ClosedLoopVehicle::stateLabels(std::vector<std::string>& names, std::vector<std::string>& units) const {
+  names = {"beta", "Y", "phi", "eta_1", "eta_2", "eta_3", "Ys_1", "Ys_2", "Ys_3"};
   for (int i = 0; i < kDof; ++i) names.push_back(names[i] + "_dot");
-  std::vector<std::string> units;
+  units = {"rad", "m", "rad", "m", "m", "m", "m", "m", "m",
+           "rad/s", "m/s", "rad/s", "m/s", "m/s", "m/s", "m/s", "m/s", "m/s"};
   const bool one = control_.option == ControlOption::One;
   filterStates(one ? "F_N" : "F_pg", pos_orders_, "rad", 0, names, units);
   filterStates("F_rg", rate_orders_, "rad", -1, names, units);
   filterStates("F_a", accel_orders_, "m", -2, names, units);
-  if (lay_.z_I >= 0) names.push_back("z_I");
+  if (lay_.z_I >= 0) names.push_back("z_I"), units.push_back("rad s");
   if (control_.actuator) filterStates("A", {2, 2}, "rad", 0, names, units);
+}
+
+std::vector<std::string> ClosedLoopVehicle::stateNames() const {
+  std::vector<std::string> names, units;
+  stateLabels(names, units);
   return names;
 }
 
 std::vector<std::string> ClosedLoopVehicle::stateUnits() const {
-  std::vector<std::string> units = {"rad", "m", "rad", "m", "m", "m", "m", "m", "m",
-                                    "rad/s", "m/s", "rad/s", "m/s", "m/s", "m/s", "m/s", "m/s", "m/s"};
-  std::vector<std::string> names;
-  const bool one = control_.option == ControlOption::One;
-  filterStates(one ? "F_N" : "F_pg", pos_orders_, "rad", 0, names, units);
-  filterStates("F_rg", rate_orders_, "rad", -1, names, units);
-  filterStates("F_a", accel_orders_, "m", -2, names, units);
-  if (lay_.z_I >= 0) units.push_back("rad s");
-  if (control_.actuator) filterStates("A", {2, 2}, "rad", 0, names, units);
+  std::vector<std::string> names, units;
+  stateLabels(names, units);
   return units;
 }
 

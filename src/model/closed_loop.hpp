@@ -206,6 +206,7 @@ class ClosedLoopVehicle : public HybridOde {
   void release(double t, Eigen::VectorXd& y, EventRecord& ev);
   double absAlpha(double t, const double* y);
   Gains gainsAt(double t) const;
+  void stateLabels(std::vector<std::string>& names, std::vector<std::string>& units) const;
 
   CoefficientTable table_;
   ControlConfig control_;
