@@ -30,17 +30,15 @@ find_package(tomlplusplus REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(GTest REQUIRED)
 
-# Provenance compiled into the program: version and git commit of the source tree.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE LVSIM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE LVSIM_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT LVSIM_GIT_COMMIT)
-  set(LVSIM_GIT_COMMIT "unknown")
-elseif(LVSIM_GIT_DIRTY)
-  set(LVSIM_GIT_COMMIT "${LVSIM_GIT_COMMIT}-dirty")
-endif()
-configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/lvsim/version.hpp @ONLY)
+# Provenance compiled into the program: version and git commit of the source tree, refreshed at
+# every build (cmake/version.cmake rewrites the header only when the commit changes).
+add_custom_target(lvsim_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/lvsim/version.hpp
+          -DVERSION=${PROJECT_VERSION} -DCOMPILER_ID=${CMAKE_CXX_COMPILER_ID}
+          -DCOMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/lvsim/version.hpp
+  COMMENT "lvsim version header" VERBATIM)
 
 # Model: physics only (Eigen); knows nothing of SUNDIALS, TOML or HDF5.
 file(GLOB LVSIM_MODEL_SRC CONFIGURE_DEPENDS src/model/*.cpp)
@@ -67,6 +65,7 @@ target_link_libraries(lvsim_io PUBLIC lvsim_model tomlplusplus::tomlplusplus
 file(GLOB LVSIM_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
 add_library(lvsim_cli STATIC ${LVSIM_CLI_SRC})
 target_link_libraries(lvsim_cli PUBLIC lvsim_solvers lvsim_io CLI11::CLI11)
+add_dependencies(lvsim_cli lvsim_version)
 add_executable(lvsim src/main.cpp)
 target_link_libraries(lvsim PRIVATE lvsim_cli)
 
@@ -95,5 +94,6 @@ if(LVSIM_BENCH)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE lvsim_cli benchmark::benchmark_main)
+    target_compile_definitions(${name} PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
 endif()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # lvsim run end to end on the small test case: both integrator paths write run files that h5py and
-# xarray (both engines) open; the summed statistics equal the per-segment ones; lvsim compare agrees
+# xarray (both engines) open; a rerun is bitwise identical; the summed statistics equal the per-segment ones; lvsim compare agrees
 # within the CVODE tolerance; a forced solver failure exits 3 and keeps a file marked "failed".
 set -u
 lvsim=$1; src=$2
@@ -26,6 +26,17 @@ assert s.attrs["n_segments"] == len(s["segment"][:]) > 1, "expected several ReIn
 status = f.attrs["status"]
 assert (status.decode() if isinstance(status, bytes) else status) == "ok"
 print("statistics: summed over", len(s["segment"][:]), "segments, equal to the per-segment sums")
+PY
+
+# Reproducible: the same inputs give bitwise-identical numbers.
+"$lvsim" run "$src/tests/data/case_small.toml" -o "$tmp/cvode2.h5" > /dev/null || fail "second cvode run"
+$py - "$tmp/cvode.h5" "$tmp/cvode2.h5" <<'PY' || fail "runs are not bitwise identical"
+import sys, h5py, numpy as np
+a, b = (h5py.File(f, "r") for f in sys.argv[1:3])
+for g in ["trajectory", "events", "steps"]:
+    for k in a[g]:
+        assert a[g][k][()].tobytes() == b[g][k][()].tobytes(), (g, k)
+print("reproducible: /trajectory, /events, /steps bitwise identical")
 PY
 
 # The case's CVODE rtol is 1e-6: the paths agree to well within 1e-3 of each state's peak.
