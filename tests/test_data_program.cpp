@@ -108,3 +108,43 @@ TEST(DataProgram, AeroIntegralsOfUniformDistributionMatchClosedForms) {
     }
   }
 }
+
+TEST(DataProgram, DirectModesAreHermiteInSpaceAndLinearInTime) {
+  // bending.model = "direct": mode values and slopes on stations at two node times. With cubic
+  // shapes the cubic Hermite interpolation between stations is exact (rounding only), and the
+  // Data Program interpolates every modal quantity linearly in time between the nodes.
+  VehicleDescription v = readVehicleToml(kVehicle);
+  v.bending_moment.model = BendingMomentSpec::Model::Direct;  // "computed" needs the beam's masses
+  v.bending_moment.Mp_alpha = v.bending_moment.Mp_beta = TimeTable{Table1D({0.0}, {0.0}), {}};
+  for (auto& m : v.bending_moment.Mp_eta) m = TimeTable{Table1D({0.0}, {0.0}), {}};
+  const Poly shapes[3] = {{1, -0.03, 0.0004, -0.000002}, {-0.5, 0.02, 0.0001, 0.0000012}, {0.3, 0.01, -0.0005, 0.000004}};
+  BendingSpec& b = v.bending;
+  b.model = BendingSpec::Model::Direct;
+  for (int s = 0; s <= 20; ++s) b.stations.push_back(5.0 * s);
+  for (double t : {20.0, 40.0}) {
+    ModeSetNode n;
+    n.t = t;
+    const double k = t / 20.0;  // node 1: factor 1, node 2: factor 2 (on frequencies and masses)
+    n.omega_b << 6 * k, 15 * k, 25 * k;
+    n.zeta_b << 0.005, 0.005, 0.005;
+    n.T << 4e5 * k, 3e5 * k, 2e5 * k;
+    for (int i = 0; i < 3; ++i)
+      for (double x : b.stations) {
+        n.Y[i].push_back(k * eval(shapes[i], x));
+        n.Yp[i].push_back(k * eval(deriv(shapes[i]), x));
+      }
+    b.nodes.push_back(n);
+  }
+  for (double t : {20.0, 30.0, 40.0}) {
+    const PhysicalPoint p = evaluatePhysicalPoint(v, t);
+    const double k = t / 20.0;  // linear in time between the nodes: exactly t/20 here
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(p.omega_b(i), b.nodes[0].omega_b(i) * k, 1e-12 * p.omega_b(i));
+      EXPECT_NEAR(p.T(i), b.nodes[0].T(i) * k, 1e-12 * p.T(i));
+      EXPECT_NEAR(p.Y_E(i), k * eval(shapes[i], p.x_E), 1e-12);
+      EXPECT_NEAR(p.Yp_a(i), k * eval(deriv(shapes[i]), p.x_a), 1e-14);
+      EXPECT_NEAR(p.Yp_G(i), k * eval(deriv(shapes[i]), p.x_G), 1e-14);
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(p.Y_s(i, j), k * eval(shapes[i], p.x_s(j)), 1e-12);
+    }
+  }
+}

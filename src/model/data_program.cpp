@@ -51,7 +51,8 @@ ModeShapeSet directModes(const BendingSpec& b, double t) {
   auto hi = std::upper_bound(nodes.begin(), nodes.end(), t, [](double s, const ModeSetNode& n) { return s < n.t; });
   const std::size_t j = hi == nodes.end() ? nodes.size() - 1 : static_cast<std::size_t>(hi - nodes.begin());
   const std::size_t i = j == 0 ? 0 : j - 1;
-  const double w = (j == i || t >= nodes[j].t) ? (t >= nodes[j].t ? 1.0 : 0.0) : (t - nodes[i].t) / (nodes[j].t - nodes[i].t);
+  // Linear in time between the bracketing nodes, the end nodes held outside them.
+  const double w = j == i ? 0.0 : std::clamp((t - nodes[i].t) / (nodes[j].t - nodes[i].t), 0.0, 1.0);
   const ModeSetNode &a = nodes[i], &c = nodes[j];
   m.omega_b = (1 - w) * a.omega_b + w * c.omega_b;
   m.zeta_b = (1 - w) * a.zeta_b + w * c.zeta_b;
