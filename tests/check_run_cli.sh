@@ -56,5 +56,10 @@ assert txt(f.attrs["failure_flag"]) == "CV_TOO_MUCH_WORK", txt(f.attrs["failure_
 assert len(f["trajectory/time"][:]) >= 1 and txt(f.attrs["failure_worst"]).strip()
 print("failed run kept:", len(f["trajectory/time"][:]), "samples;", txt(f.attrs["status_message"]))
 PY
+for sub in data run; do  # a missing input file: one line naming it, exit 2
+  "$lvsim" $sub "$tmp/missing.toml" -o "$tmp/x.h5" 2> "$tmp/err"; rc=$?
+  [ $rc -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "missing.toml: cannot open file" "$tmp/err" \
+    || fail "lvsim $sub with a missing file: rc $rc: $(cat "$tmp/err")"
+done
 ls "$tmp" | grep -q tmp && fail "temporary file left behind"
 echo "ok"

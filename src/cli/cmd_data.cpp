@@ -45,7 +45,7 @@ int runData(const DataArgs& a, int argc, char** argv) {
 void addDataCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<DataArgs>();
   CLI::App* sub = app.add_subcommand("data", "Data Program: every Section 2 and Appendix B coefficient versus time");
-  sub->add_option("vehicle", args->vehicle, "vehicle description (TOML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("vehicle", args->vehicle, "vehicle description (TOML)")->required();  // the reader reports a missing file in one line
   sub->add_option("-o,--output", args->output, "HDF5 output file")->required();
   sub->add_option("--listing", args->listing, "also write a plain-text listing");
   sub->add_option("--variant", args->variant, "model variant")->check(CLI::IsMember({"resolved", "1967-literal"}));

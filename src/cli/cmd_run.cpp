@@ -129,7 +129,7 @@ int runCase(const RunArgs& a, int argc, char** argv) {
 void addRunCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* sub = app.add_subcommand("run", "Simulation: the closed-loop vehicle through a case, CVODE or RKG");
-  sub->add_option("case", args->case_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("case", args->case_file, "case file (TOML)")->required();  // the reader reports a missing file in one line
   sub->add_option("-o,--output", args->output, "HDF5 run file")->required();
   sub->add_option("--solver", args->solver, "override the case's solver")->check(CLI::IsMember({"cvode", "rkg"}));
   sub->add_option("--method", args->method, "override the CVODE method")->check(CLI::IsMember({"bdf", "adams"}));
