@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "model/beam.hpp"
+#include "support/quadrature.hpp"
 
 using lvsim::BeamModel;
 using lvsim::BeamModes;
@@ -59,18 +60,7 @@ double analyticY(double s, double x, int d) {
   return k * (std::sinh(z) - std::sin(z) - sigma * (std::cosh(z) + std::cos(z)));
 }
 
-// Gauss-Legendre (4 points) over [a, b] split into n pieces; exact to degree 7 on each piece.
-double gauss(const std::function<double(double)>& f, double a, double b, int n) {
-  const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-  const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
-  double sum = 0;
-  for (int e = 0; e < n; ++e) {
-    const double lo = a + (b - a) * e / n, hi = a + (b - a) * (e + 1) / n, c = 0.5 * (lo + hi),
-                 r = 0.5 * (hi - lo);
-    for (int q = 0; q < 4; ++q) sum += r * gw[q] * f(c + r * gx[q]);
-  }
-  return sum;
-}
+using lvsim::test::gauss;
 
 // Integral of f * mu over the irregular beam's span, split at stations and mesh nodes so that the
 // integrand (piecewise-linear mu times mode cubics) is a polynomial on every piece.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "model/slosh.hpp"
+#include "support/quadrature.hpp"
 
 using lvsim::kXi1;
 using lvsim::sloshModel;
@@ -14,18 +15,7 @@ using lvsim::SloshTank;
 
 namespace {
 
-// Composite 4-point Gauss-Legendre over [a, b] in n pieces (smooth integrands: error << 1e-13).
-double gauss(const std::function<double(double)>& f, double a, double b, int n) {
-  const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-  const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
-  double sum = 0;
-  for (int e = 0; e < n; ++e) {
-    const double lo = a + (b - a) * e / n, hi = a + (b - a) * (e + 1) / n, c = 0.5 * (lo + hi),
-                 r = 0.5 * (hi - lo);
-    for (int q = 0; q < 4; ++q) sum += r * gw[q] * f(c + r * gx[q]);
-  }
-  return sum;
-}
+using lvsim::test::gauss;
 
 const SloshTank kTank{5.0, 20.0, 20.0, 1141.0};  // R, length, x_bottom, rho (LOX)
 

@@ -1,5 +1,7 @@
 #include "io/compare.hpp"
 
+#include "model/format.hpp"
+
 #include <hdf5.h>
 
 #include <algorithm>
@@ -22,11 +24,7 @@ const char* const kTraj = "/trajectory/";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double x) {
-  std::ostringstream s;
-  s << std::setprecision(17) << x;
-  return s.str();
-}
+std::string num(double x) { return formatNumber(x, 17); }
 
 std::vector<std::string> splitWords(const std::string& s) {
   std::istringstream in(s);

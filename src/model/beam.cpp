@@ -1,5 +1,7 @@
 #include "model/beam.hpp"
 
+#include "model/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,12 +16,7 @@ namespace {
 
 using Vec4 = Eigen::Matrix<double, 4, 1>;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return formatNumber(v, 10); }
 
 // 4-point Gauss-Legendre on [-1, 1]: exact to degree 7, i.e. mu (linear) times two cubics.
 constexpr std::array<double, 4> kGaussX{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,

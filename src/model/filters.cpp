@@ -1,5 +1,7 @@
 #include "model/filters.hpp"
 
+#include "model/format.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -20,12 +22,7 @@ std::complex<double> horner(const std::vector<double>& p, std::complex<double> s
   return v;
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return formatNumber(v, 9); }
 
 void checkPolynomial(const std::vector<double>& p, const char* which) {
   if (p.empty()) throw std::invalid_argument(std::string("realize: ") + which + " has no coefficients");

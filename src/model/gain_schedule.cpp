@@ -1,5 +1,7 @@
 #include "model/gain_schedule.hpp"
 
+#include "model/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -9,12 +11,7 @@
 namespace lvsim {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return formatNumber(v, 12); }
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("gain schedule: " + what); }
 

@@ -1,5 +1,7 @@
 #include "model/slosh.hpp"
 
+#include "model/format.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -8,12 +10,7 @@
 namespace lvsim {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return formatNumber(v, 10); }
 
 void validateTank(const SloshTank& t) {
   const auto positive = [](double v, const char* what) {

@@ -1,5 +1,7 @@
 #include "solvers/rkg.hpp"
 
+#include "model/format.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,12 +35,7 @@ const double kA42 = -std::sqrt(2.0) / 2.0, kA43 = (2.0 + std::sqrt(2.0)) / 2.0;
 const double kB1 = 1.0 / 6.0, kB2 = (2.0 - std::sqrt(2.0)) / 6.0;
 const double kB3 = (2.0 + std::sqrt(2.0)) / 6.0, kB4 = 1.0 / 6.0;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return formatNumber(v, 17); }
 
 }  // namespace
 
