@@ -7,11 +7,14 @@
 #include "cli/cmd_data.hpp"
 #include "cli/cmd_run.hpp"
 #include "cli/cmd_wind.hpp"
+#include "io/errors.hpp"
+#include "io/output_file.hpp"
 #include "lvsim/version.hpp"
 
 namespace lvsim {
 
 int runCli(int argc, char** argv) {
+  installTempFileCleanup();  // SIGINT/SIGTERM/SIGXFSZ during a write leave no temporary file
   CLI::App app{"lvsim: pitch-plane simulation of a flexible, sloshing launch vehicle (LVSP/LVDP 1967)"};
   app.set_version_flag("--version", std::string("lvsim ") + kVersion + " (git " + kGitCommit + ")");
   app.require_subcommand(1);
@@ -24,9 +27,12 @@ int runCli(int argc, char** argv) {
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // the subcommand has printed its one-line error
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // Usage errors (CLI11's codes 105-109 and others): one line, exit code 2 (errors.hpp).
+    std::cerr << formatInputError("lvsim", "", 0, std::string(e.what()) + " (see lvsim --help)") << "\n";
+    return kExitInput;
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace lvsim

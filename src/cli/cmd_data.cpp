@@ -31,12 +31,9 @@ int runData(const DataArgs& a, int argc, char** argv) {
     std::cout << "lvsim data: " << r.points.size() << " time nodes, " << r.placeholders.size()
               << " placeholder inputs -> " << a.output << "\n";
     return 0;
-  } catch (const InputError& e) {
+  } catch (const std::exception& e) {  // InputError 2, OutputError 4 (errors.hpp)
     std::cerr << "lvsim data: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "lvsim data: " << e.what() << "\n";
-    return 1;
+    return exitCodeOf(e);
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include "cli/provenance.hpp"
 #include "cli/run_setup.hpp"
+#include "cli/validators.hpp"
 #include "io/errors.hpp"
 #include "io/run_output.hpp"
 
@@ -31,6 +32,8 @@ void applyOverrides(const RunArgs& a, RunCase& c) {
   if (a.breakpoints == "reinit") c.cvode.breakpoints = BreakpointPolicy::reinit;
   if (c.solver == SolverKind::Rkg && !(c.rkg.dt > 0))
     throw InputError(c.file, "solver.dt", 0, "the RKG path needs a step: solver.dt or --dt");
+  c.options.accel = accelMethodOf(c);  // /config records the method the overridden run uses
+  checkRunLimits(c);                   // --dt may raise the step count past the limit
 }
 
 RunRecorder makeRecorder(ClosedLoopVehicle& model, double eigen_dt) {
@@ -59,11 +62,42 @@ std::string integratorName(const RunCase& c) {
   return c.cvode.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
 }
 
+// A diverged run (model/divergence.hpp): failed, flag "diverged", the time and the worst states.
+RunStatusInfo divergedStatus(const DivergenceError& e) {
+  RunStatusInfo st;
+  st.ok = false;
+  st.message = e.what();
+  st.failure_flag = "diverged";
+  st.failure_time = e.t();
+  st.worst = e.worst();
+  return st;
+}
+
+// Forwards to the recorder, then checks the accepted state (the sample is recorded either way).
+struct DivergenceGuard : Observer {
+  Observer& inner;
+  std::vector<std::string> names;
+  double bound;
+  DivergenceGuard(Observer& o, std::vector<std::string> n, double b) : inner(o), names(std::move(n)), bound(b) {}
+  void sample(double t, const Eigen::VectorXd& y, int mode, bool is_event_sample) override {
+    inner.sample(t, y, mode, is_event_sample);
+    checkDivergence(t, y, names, bound);
+  }
+  void step(const StepInfo& i) override { inner.step(i); }
+  void event(const EventRecord& e) override { inner.event(e); }
+};
+
 RunStatusInfo runCvode(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
   const RunCase& c = s.run_case;
   DriverOptions d = c.driver;
   d.t0 = c.t0, d.t_final = c.t_final;
-  const HybridResult r = runHybridCvode(*s.model, s.y0, c.cvode, d, &rec);
+  DivergenceGuard guard(rec, s.model->stateNames(), c.state_bound);
+  HybridResult r;
+  try {
+    r = runHybridCvode(*s.model, s.y0, c.cvode, d, &guard);
+  } catch (const DivergenceError& e) {
+    return divergedStatus(e);
+  }
   stats = r.stats;
   RunStatusInfo st;
   st.ok = r.status == RunStatus::ok;
@@ -83,8 +117,15 @@ RunStatusInfo runFixedStep(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
   if (c.driver.dt_out > 0) o.output_dt = c.driver.dt_out;
   Eigen::VectorXd y = s.y0;
   RunStatusInfo st;
+  const std::vector<std::string> names = s.model->stateNames();
+  auto sample = [record = rec.rkgSampleFn(), &names, &c](double t, const Eigen::VectorXd& yt, int mode, bool ev) {
+    record(t, yt, mode, ev);
+    checkDivergence(t, yt, names, c.state_bound);
+  };
   try {
-    stats.addSegment(runRkg(*s.model, c.t0, y, o, rec.rkgSampleFn(), rec.rkgEventFn()));
+    stats.addSegment(runRkg(*s.model, c.t0, y, o, sample, rec.rkgEventFn()));
+  } catch (const DivergenceError& e) {
+    return divergedStatus(e);
   } catch (const std::exception& e) {  // chattering or a non-finite state: keep what was computed
     st.ok = false;
     st.message = e.what();
@@ -110,17 +151,20 @@ int runCase(const RunArgs& a, int argc, char** argv) {
     if (!st.ok) {
       std::cerr << "lvsim run: " << a.case_file << ": solver failed: " << st.message << " (partial results in "
                 << a.output << ")\n";
-      return 3;
+      return kExitSolver;
     }
     std::cout << "lvsim run: " << st.integrator << ", " << rec.record().t.size() << " samples, "
               << rec.record().events.size() << " events, " << stats.total["steps"] << " steps -> " << a.output << "\n";
     return 0;
   } catch (const InputError& e) {
     std::cerr << "lvsim run: " << e.what() << "\n";
-    return 2;
+    return kExitInput;
+  } catch (const OutputError& e) {
+    std::cerr << "lvsim run: " << e.what() << "\n";
+    return kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "lvsim run: " << a.case_file << ": " << e.what() << "\n";
-    return 1;
+    return exitCodeOf(e);
   }
 }
 
@@ -133,8 +177,8 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   sub->add_option("-o,--output", args->output, "HDF5 run file")->required();
   sub->add_option("--solver", args->solver, "override the case's solver")->check(CLI::IsMember({"cvode", "rkg"}));
   sub->add_option("--method", args->method, "override the CVODE method")->check(CLI::IsMember({"bdf", "adams"}));
-  sub->add_option("--dt", args->dt, "RKG step (s)")->check(CLI::PositiveNumber);
-  sub->add_option("--rtol", args->rtol, "CVODE relative tolerance")->check(CLI::PositiveNumber);
+  sub->add_option("--dt", args->dt, "RKG step (s)")->check(kPositive);
+  sub->add_option("--rtol", args->rtol, "CVODE relative tolerance")->check(kPositive);
   sub->add_option("--breakpoints", args->breakpoints, "CVODE breakpoint policy")
       ->check(CLI::IsMember({"ignore", "stop", "reinit"}));
   sub->callback([args, argc, argv]() {

@@ -1,15 +1,19 @@
 #include "cli/cmd_wind.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 
 #include "cli/provenance.hpp"
+#include "cli/validators.hpp"
+#include "io/errors.hpp"
+#include "io/input_limits.hpp"
+#include "io/output_file.hpp"
 #include "io/h5file.hpp"
 #include "io/vehicle_toml.hpp"
 #include "io/wind_io.hpp"
+#include "model/format.hpp"
 
 namespace lvsim {
 
@@ -26,7 +30,10 @@ std::vector<double> sampleTimes(const ReferenceTrajectory& tr, double dt) {
   if (dt <= 0) return tr.altitude.x();
   std::vector<double> t;
   const double n = std::floor((tr.tEnd() - tr.tBegin()) / dt + 1e-9);
-  for (int i = 0; i <= static_cast<int>(n); ++i) t.push_back(tr.tBegin() + i * dt);
+  if (!(n < kMaxOutputSamples))  // also catches an overflowing count
+    throw InputError("--dt", "", 0, formatNumber(dt, 6) + " s gives " + formatNumber(n + 1, 6) +
+                                      " samples (limit " + formatNumber(kMaxOutputSamples, 6) + ")");
+  for (long i = 0; i <= static_cast<long>(n); ++i) t.push_back(tr.tBegin() + static_cast<double>(i) * dt);
   if (tr.tEnd() - t.back() > 1e-9) t.push_back(tr.tEnd());
   return t;
 }
@@ -46,7 +53,7 @@ ReferenceTrajectory vehicleTrajectory(const std::string& file, Interp interp) {
 void writeWindH5(const std::string& path, const WindSetup& s, const WindExcitation* w, const Table1D* alpha,
                  const ProvenanceAttrs& prov) {
   H5Writer out(path);
-  for (const auto& [k, v] : prov) out.setStringAttr("/", k, v);
+  writeProvenance(out, prov);
   out.setStringAttr("/", "wind", s.description);
   out.setIntAttr("/", "placeholder", s.placeholder ? 1 : 0);
   const auto& h = s.profile.speed.x();
@@ -98,12 +105,9 @@ void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
 
   const std::string what = !o.what.empty() ? o.what : traj ? "alpha" : "profile";
   std::vector<std::string> comments{"lvsim wind: " + s.description};
-  std::ofstream file;
-  if (!o.out.empty()) {
-    file.open(o.out);
-    if (!file) throw std::runtime_error(o.out + ": cannot open for writing");
-  }
-  std::ostream& os = o.out.empty() ? std::cout : file;
+  std::optional<AtomicTextFile> file;
+  if (!o.out.empty()) file.emplace(o.out);
+  std::ostream& os = file ? file->stream() : std::cout;
   if (what == "profile") {
     writeWindProfileCsv(os, s.profile, comments);
     if (!o.h5.empty()) writeWindH5(o.h5, s, nullptr, nullptr, prov);
@@ -116,7 +120,11 @@ void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
     writeAlphaWCsv(os, w, alpha, comments);
     if (!o.h5.empty()) writeWindH5(o.h5, s, &w, &alpha, prov);
   }
-  if (!os) throw std::runtime_error("write failed");
+  if (file) {
+    file->commit();
+  } else if (!(std::cout << std::flush)) {
+    throw OutputError("stdout", "", "write failed");
+  }
 }
 
 }  // namespace
@@ -130,9 +138,9 @@ void addWindCommand(CLI::App& app, int argc, char** argv) {
   w->add_option("--envelope", o->envelope, "Envelope table of the data file (annual, may_december)")->capture_default_str();
   w->add_option("--trigger", o->trigger, "Reference altitude: mach1 | max_qalpha | max_q | max_qdot | mach2")->capture_default_str()
       ->check(CLI::IsMember({"mach1", "max_qalpha", "max_q", "max_qdot", "mach2"}));
-  w->add_option("--h-ref-km", o->h_ref_km, "Reference altitude (km); overrides --trigger");
+  w->add_option("--h-ref-km", o->h_ref_km, "Reference altitude (km); overrides --trigger")->check(kFinite);
   w->add_option("--plane", o->plane, "pitch | yaw")->capture_default_str()->check(CLI::IsMember({"pitch", "yaw"}));
-  w->add_option("--azimuth", o->azimuth, "Flight azimuth (deg from north; measured profiles)");
+  w->add_option("--azimuth", o->azimuth, "Flight azimuth (deg from north; measured profiles)")->check(kFinite);
   w->add_option("--sign", o->sign, "+1 or -1: sense of the in-plane wind")->capture_default_str()->check(CLI::IsMember({1, -1}));
   w->add_option("--trajectory", o->trajectory, "Reference trajectory CSV: t[s],altitude,V,Mach,q,chi_c")
       ->check(CLI::ExistingFile);
@@ -140,7 +148,7 @@ void addWindCommand(CLI::App& app, int argc, char** argv) {
       ->check(CLI::IsMember({"linear", "cubic"}));
   w->add_option("--what", o->what, "profile | alpha (default: alpha with a trajectory, else profile)")
       ->check(CLI::IsMember({"profile", "alpha"}));
-  w->add_option("--dt", o->dt, "alpha_w sample step (s); default: the trajectory's times");
+  w->add_option("--dt", o->dt, "alpha_w sample step (s); default: the trajectory's times")->check(kPositive);
   w->add_option("-o,--out", o->out, "Output CSV (default: stdout)");
   w->add_option("--vehicle", o->vehicle, "Reference trajectory from a vehicle description (TOML) instead of --trajectory");
   w->add_option("--h5", o->h5, "Also write the profile (and alpha_w) as HDF5");
@@ -151,8 +159,8 @@ void addWindCommand(CLI::App& app, int argc, char** argv) {
         if (!f.empty()) inputs.push_back(f);
       runWind(*o, makeProvenance(argc, argv, inputs));
     } catch (const std::exception& e) {
-      std::cerr << "lvsim wind: error: " << e.what() << '\n';
-      throw CLI::RuntimeError(1);
+      std::cerr << "lvsim wind: " << e.what() << '\n';
+      throw CLI::RuntimeError(exitCodeOf(e));
     }
   });
 }

@@ -1,7 +1,10 @@
 #include "cli/run_setup.hpp"
 
+#include <iostream>
+
 #include "io/errors.hpp"
 #include "io/vehicle_toml.hpp"
+#include "model/format.hpp"
 
 namespace lvsim {
 
@@ -33,6 +36,32 @@ Table1D windAngle(const RunCase& c, const DataProgramResult& r, std::string& des
   return ex.alphaWTable(times);
 }
 
+// The RKG `tables` mode interpolates the cascade sets between nodes; where the slosh-station
+// matrix A_se is ill-conditioned between nodes, the interpolated K's are far from the exact
+// ones (and a run can diverge). Checked at each interval's midpoint, both gimbal modes.
+constexpr double kTablesCondWarn = 1e6;
+
+void warnTablesConditioning(const CoefficientTable& table, const std::string& vehicle_file) {
+  const std::vector<double>& t = table.breakpoints();
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    Section2 mid;
+    table.evaluate(0.5 * (t[i] + t[i + 1]), mid);
+    for (bool locked : {false, true}) {
+      std::string cond;
+      try {
+        const double k = computeCascade(mid, locked).cond_A_se;
+        if (k > kTablesCondWarn) cond = formatNumber(k, 3);
+      } catch (const std::domain_error&) {
+        cond = "singular";
+      }
+      if (!cond.empty())
+        std::cerr << "lvsim run: warning: " << vehicle_file << ": cond(A_se) = " << cond << " at t = "
+                  << formatNumber(mid.t, 8) << " s (gimbal " << (locked ? "held" : "free")
+                  << "), between nodes: solver.coefficients = \"tables\" is inaccurate there\n";
+    }
+  }
+}
+
 }  // namespace
 
 RunSetup buildRun(const RunCase& c) {
@@ -41,6 +70,10 @@ RunSetup buildRun(const RunCase& c) {
   const std::string& vehicle_file = c.vehicle;  // readRunCase resolved it against the case file
   s.input_files = {c.file, vehicle_file};
   const VehicleDescription v = readVehicleToml(vehicle_file);
+  if (c.t0 < v.nodes.front() || c.t_final > v.nodes.back())  // no silent end-hold of the tables
+    throw InputError(c.file, c.t0 < v.nodes.front() ? "t0" : "t_final", 0,
+                     "[" + formatNumber(c.t0, 10) + ", " + formatNumber(c.t_final, 10) + "] s leaves the vehicle's time nodes [" +
+                         formatNumber(v.nodes.front(), 10) + ", " + formatNumber(v.nodes.back(), 10) + "] s (" + vehicle_file + ")");
   try {
     s.data = runDataProgram(v, c.variant);
   } catch (const std::domain_error& e) {
@@ -53,7 +86,10 @@ RunSetup buildRun(const RunCase& c) {
   opt.accel = AccelMethod::LU;
   if (c.solver == SolverKind::Rkg) {
     opt.accel = c.rkg_coefficients == RkgCoefficients::Exact ? AccelMethod::CascadeExact : AccelMethod::CascadeTables;
-    if (c.rkg_coefficients == RkgCoefficients::Tables) table.setCascadeTables(s.data.cascade_free, s.data.cascade_locked);
+    if (c.rkg_coefficients == RkgCoefficients::Tables) {
+      table.setCascadeTables(s.data.cascade_free, s.data.cascade_locked);
+      warnTablesConditioning(table, vehicle_file);
+    }
   }
   Table1D alpha_w;
   try {

@@ -15,6 +15,7 @@
 
 #include "io/errors.hpp"
 #include "io/h5file.hpp"
+#include "io/output_file.hpp"
 
 namespace lvsim {
 
@@ -50,6 +51,17 @@ struct Run {
   std::vector<std::string> event_kind;
   explicit Run(const std::string& p) : path(p), file(p) {}
 };
+
+// A failed or diverged run is no reference and no result to validate, unless asked for.
+void requireOkStatus(const Run& r, bool allow_failed) {
+  if (allow_failed || !r.file.hasAttr("/", "status")) return;
+  const std::string status = r.file.stringAttr("/", "status");
+  if (status == "ok") return;
+  const std::string msg = r.file.hasAttr("/", "status_message") ? r.file.stringAttr("/", "status_message") : "";
+  throw InputError(r.path, "status", 0,
+                   "run status is '" + status + "'" + (msg.empty() ? "" : " (" + msg + ")") +
+                       "; --allow-failed compares it anyway");
+}
 
 void readTime(Run& r) {
   if (!r.file.exists("/trajectory"))
@@ -284,6 +296,7 @@ CompareResult compareRuns(const std::string& pathA, const std::string& pathB, co
     throw InputError("", "exclude_events", 0, "must be >= 0, got " + num(opt.exclude_events));
   Run a(pathA), b(pathB);
   for (Run* r : {&a, &b}) {
+    requireOkStatus(*r, opt.allow_failed);
     readTime(*r);
     readEvents(*r);
   }
@@ -310,8 +323,8 @@ CompareResult compareRuns(const std::string& pathA, const std::string& pathB, co
 }
 
 void writeCompareCsv(const std::string& path, const CompareResult& r) {
-  std::ofstream out(path);
-  if (!out) throw OutputError(path, "", "cannot open for writing");
+  AtomicTextFile file(path);
+  std::ostream& out = file.stream();
   out << "record,name,units,max_abs,max_rel_peak,rms,t_max,scd,peak,t_a,t_b,dt\n";
   for (const auto& v : r.variables)
     out << "variable," << v.name << ',' << v.units << ',' << num(v.max_abs) << ',' << num(v.max_rel_peak) << ','
@@ -321,8 +334,7 @@ void writeCompareCsv(const std::string& path, const CompareResult& r) {
   for (const auto& u : r.unmatched)
     out << "unmatched_" << u.run << ',' << u.kind << ",s,,,,,,," << (u.run == 'a' ? num(u.t) + "," : "," + num(u.t))
         << ",\n";
-  out.close();
-  if (!out) throw OutputError(path, "", "write failed");
+  file.commit();
 }
 
 namespace {
@@ -397,7 +409,7 @@ void writeEvents(H5Writer& w, const CompareResult& r) {
 
 void writeCompareH5(const std::string& path, const CompareResult& r, const ProvenanceAttrs& prov) {
   H5Writer w(path);
-  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  writeProvenance(w, prov);
   w.setStringAttr("/", "file_a", r.file_a);
   w.setStringAttr("/", "file_b", r.file_b);
   w.setStringAttr("/", "reference", r.reference);

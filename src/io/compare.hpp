@@ -36,6 +36,7 @@ struct CompareOptions {
   double t_max = std::numeric_limits<double>::infinity();
   std::string reference = "b";  // "b" | "a": whose peak normalises the errors
   double exclude_events = 0.0;  // > 0: drop samples with |t - t_event| <= this, events of either run
+  bool allow_failed = false;    // false: a run whose root `status` is not "ok" is an InputError
 };
 
 struct VariableError {

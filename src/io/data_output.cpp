@@ -1,11 +1,10 @@
 #include "io/data_output.hpp"
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 
 #include "io/h5file.hpp"
+#include "io/output_file.hpp"
 
 namespace lvsim {
 
@@ -169,7 +168,7 @@ std::string fieldName(const char* name, int i, int k) {
 
 void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov) {
   H5Writer w(path);
-  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  writeProvenance(w, prov);
   w.setStringAttr("/", "variant", r.variant == Variant::Resolved ? "resolved" : "1967-literal");
   w.setStringAttr("/", "placeholders", joinLines(r.placeholders));
   w.setIntAttr("/", "n_placeholders", static_cast<std::int64_t>(r.placeholders.size()));
@@ -183,25 +182,21 @@ void writeDataProgramH5(const std::string& path, const DataProgramResult& r, con
 }
 
 void writeDataProgramListing(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot create listing file");
-    out << "LAUNCH VEHICLE DATA PROGRAM (lvsim) -- COEFFICIENTS VERSUS FLIGHT TIME\n";
-    for (const auto& [k, v] : prov)
-      if (k != "input_text") out << "  " << k << ": " << v << "\n";
-    out << "  variant: " << (r.variant == Variant::Resolved ? "resolved" : "1967-literal") << "\n";
-    out << "  placeholder inputs (grade E or R): " << r.placeholders.size() << "\n";
-    for (const auto& p : r.placeholders) out << "    " << p << "\n";
-    const std::vector<double> t = nodeTimes(r);
-    listingBlock(out, "PHYSICAL INPUTS", t, physicalColumns(r));
-    listingBlock(out, "SECTION 2 COEFFICIENTS", t, section2Columns(r));
-    listingBlock(out, "CASCADE COEFFICIENTS, GIMBAL FREE", t, cascadeColumns(r.cascade_free));
-    listingBlock(out, "CASCADE COEFFICIENTS, GIMBAL HELD ON ITS STOP", t, cascadeColumns(r.cascade_locked));
-    listingBlock(out, "MASS-MATRIX CHECKS", t, diagnosticColumns(r));
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  AtomicTextFile file(path);
+  std::ostream& out = file.stream();
+  out << "LAUNCH VEHICLE DATA PROGRAM (lvsim) -- COEFFICIENTS VERSUS FLIGHT TIME\n";
+  for (const auto& [k, v] : prov)
+    if (k.rfind("input_text", 0) != 0) out << "  " << k << ": " << v << "\n";
+  out << "  variant: " << (r.variant == Variant::Resolved ? "resolved" : "1967-literal") << "\n";
+  out << "  placeholder inputs (grade E or R): " << r.placeholders.size() << "\n";
+  for (const auto& p : r.placeholders) out << "    " << p << "\n";
+  const std::vector<double> t = nodeTimes(r);
+  listingBlock(out, "PHYSICAL INPUTS", t, physicalColumns(r));
+  listingBlock(out, "SECTION 2 COEFFICIENTS", t, section2Columns(r));
+  listingBlock(out, "CASCADE COEFFICIENTS, GIMBAL FREE", t, cascadeColumns(r.cascade_free));
+  listingBlock(out, "CASCADE COEFFICIENTS, GIMBAL HELD ON ITS STOP", t, cascadeColumns(r.cascade_locked));
+  listingBlock(out, "MASS-MATRIX CHECKS", t, diagnosticColumns(r));
+  file.commit();
 }
 
 }  // namespace lvsim

@@ -1,8 +1,8 @@
 #include "io/h5file.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,13 +12,11 @@
 #include <type_traits>
 
 #include "io/errors.hpp"
+#include "io/output_file.hpp"
 
 namespace lvsim {
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "h5file.hpp stores hid_t as std::int64_t");
-
-OutputError::OutputError(const std::string& file, const std::string& object, const std::string& what)
-    : std::runtime_error(formatInputError(file, object, 0, what)) {}
 
 namespace {
 
@@ -288,21 +286,22 @@ void describe(hid_t d, const std::string& file, const std::string& path, const s
 // ---- H5Writer -----------------------------------------------------------------------------------
 
 H5Writer::H5Writer(const std::string& path)
-    : m_path(path), m_tmp(path + ".tmp." + std::to_string(::getpid())) {
+    : m_path(path), m_tmp(newTempPath(path)) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (path.empty()) throw OutputError("", "", "empty output file name");
   Hid fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   // CLOSE_SEMI: H5Fclose fails instead of deferring the close while objects are still open, so the
   // rename in commit() never races a pending flush.
   if (!fcpl.ok() || !fapl.ok() ||
       H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0 ||
-      H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI) < 0)
+      H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI) < 0) {
+    releaseTempPath(m_tmp);
     writeFail(path, "", "cannot set up file properties");
-  m_file = H5Fcreate(m_tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
+  }
+  m_file = H5Fcreate(m_tmp.c_str(), H5F_ACC_EXCL, fcpl.get(), fapl.get());
   if (m_file < 0) {
     const std::string why = systemError(hdf5Detail());
-    std::remove(m_tmp.c_str());
+    discardTempPath(m_tmp);
     throw OutputError(path, "", "cannot create temporary file " + m_tmp + ": " + why);
   }
 }
@@ -310,7 +309,7 @@ H5Writer::H5Writer(const std::string& path)
 H5Writer::~H5Writer() {
   if (m_committed) return;
   if (m_file >= 0) H5Fclose(m_file);
-  std::remove(m_tmp.c_str());
+  discardTempPath(m_tmp);
 }
 
 std::int64_t H5Writer::file() const {
@@ -322,17 +321,11 @@ std::int64_t H5Writer::file() const {
 void H5Writer::commit() {
   const hid_t f = file();
   checkAttachedLengths();
-  if (H5Fclose(f) < 0) writeFail(m_path, "", "cannot close " + m_tmp);  // H5Fclose flushes
+  // The id is given up whether or not the close succeeds: a failed H5Fclose (full disk while
+  // flushing) must not be repeated by the destructor, which only removes the temporary file.
   m_file = -1;
-  const int fd = ::open(m_tmp.c_str(), O_RDONLY);
-  if (fd < 0 || ::fsync(fd) != 0) {
-    const std::string why = std::strerror(errno);
-    if (fd >= 0) ::close(fd);
-    throw OutputError(m_path, "", "cannot sync " + m_tmp + ": " + why);
-  }
-  ::close(fd);
-  if (std::rename(m_tmp.c_str(), m_path.c_str()) != 0)
-    throw OutputError(m_path, "", "cannot rename " + m_tmp + " to it: " + std::strerror(errno));
+  if (H5Fclose(f) < 0) writeFail(m_path, "", "cannot close " + m_tmp + " (disk full?)");  // H5Fclose flushes
+  commitTempPath(m_tmp, m_path);
   m_committed = true;
 }
 
@@ -474,6 +467,34 @@ void H5Writer::checkAttachedLengths() const {
       throw OutputError(m_path, a.dataset,
                         "axis " + std::to_string(a.dim) + " has " + std::to_string(n) + " values but scale " +
                             a.scale + " has " + std::to_string(ns));
+  }
+}
+
+void H5Writer::writeText(const std::string& group, const std::string& name, const std::string& text,
+                         const std::string& long_name) {
+  const std::string g = absPath(group), path = (g == "/" ? "" : g) + "/" + name;
+  ensureGroup(file(), m_path, g);
+  Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (!type.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
+    writeFail(m_path, path, "cannot make string type");
+  Hid space(H5Screate(H5S_SCALAR), H5Sclose);
+  Hid d(H5Dcreate2(file(), path.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  if (!space.ok() || !d.ok()) writeFail(m_path, path, "cannot create text dataset");
+  const char* data = text.c_str();
+  if (H5Dwrite(d.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &data) < 0)
+    writeFail(m_path, path, "cannot write text dataset");
+  describe(d.get(), m_path, path, "1", long_name);
+}
+
+void writeProvenance(H5Writer& w, const std::map<std::string, std::string>& prov) {
+  for (const auto& [k, v] : prov) {
+    if (k.rfind("input_text", 0) == 0) {
+      const std::string n = k.substr(std::string("input_text").size());  // "" or "_2", ...
+      const auto file = prov.find("input_file" + n);
+      w.writeText("/", k, v, "text of input file " + (file == prov.end() ? k : file->second));
+    } else {
+      w.setStringAttr("/", k, v);
+    }
   }
 }
 
@@ -628,6 +649,8 @@ H5Reader::H5Reader(const std::string& path) : m_path(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (::access(path.c_str(), R_OK) != 0)
     throw InputError(path, "", 0, std::string("cannot read file: ") + std::strerror(errno));
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(path, "", 0, "not a regular file");
   const htri_t isHdf5 = H5Fis_hdf5(path.c_str());
   if (isHdf5 == 0) throw InputError(path, "", 0, "not an HDF5 file");
   if (isHdf5 < 0) readFail(path, "", "cannot open file");

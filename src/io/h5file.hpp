@@ -10,19 +10,16 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
-namespace lvsim {
+#include "io/errors.hpp"  // OutputError
 
-// A failure while writing. Message: "FILE: OBJECT: WHAT" (OBJECT left out when it is the file).
-class OutputError : public std::runtime_error {
- public:
-  OutputError(const std::string& file, const std::string& object, const std::string& what);
-};
+namespace lvsim {
 
 // Element types of appendable datasets (stored little-endian).
 enum class H5Numeric { Float64, Int8, Int32, Int64 };
@@ -94,6 +91,11 @@ class H5Writer {
     appendImpl(group, name, data);
   }
 
+  // A scalar variable-length UTF-8 string dataset (units "1"): text of any size (an attribute
+  // must fit the 64 KiB object header).
+  void writeText(const std::string& group, const std::string& name, const std::string& text,
+                 const std::string& long_name);
+
   // Attributes on a group or dataset ("/" = file root); an existing attribute is replaced. Strings
   // are fixed-length, NUL-terminated UTF-8 (read as text by h5py, h5netcdf and netCDF-C).
   void setStringAttr(const std::string& object, const std::string& name, const std::string& value);
@@ -131,6 +133,10 @@ class H5Writer {
   bool m_committed = false;
   std::vector<Attachment> m_attachments;
 };
+
+// Provenance of an output file: root attributes, except the texts of the input files
+// ("input_text", "input_text_2", ...), which become root text datasets of the same names.
+void writeProvenance(H5Writer& w, const std::map<std::string, std::string>& prov);
 
 struct H5Matrix {
   std::size_t rows = 0, cols = 0;

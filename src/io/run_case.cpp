@@ -6,7 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/input_limits.hpp"
 #include "io/toml_section.hpp"
+#include "model/format.hpp"
 
 namespace lvsim {
 
@@ -250,7 +252,7 @@ StopConfig readStop(const TomlSection& s, const RunCase& rc) {
 
 // Aero CSV: columns t [s], alpha_deg [deg], C_N [1], x_cp [m]; one row per grid point, rows ordered
 // by t, and within each t by alpha, every t with the same alpha list.
-AeroTable2D readAeroCsv(const std::string& csv) {
+AeroTable2D readAeroCsv(const std::string& csv) {  // readCsvColumn: checked numbers, equal row lengths
   const std::vector<double> t = readCsvColumn(csv, "t"), a = readCsvColumn(csv, "alpha_deg"),
                             cn = readCsvColumn(csv, "C_N"), xcp = readCsvColumn(csv, "x_cp");
   std::vector<double> times, alphas;
@@ -340,16 +342,15 @@ void readSolver(const TomlSection& s, RunCase& rc) {
                                 (cvode ? "cvode" : "rkg") + "\"");
   if (cvode) {
     rc.cvode = readCvode(s);
-    rc.options.accel = AccelMethod::LU;
   } else {
     rc.rkg.dt = s.number("dt");
     if (!(rc.rkg.dt > 0)) s.fail("dt", "must be > 0");
     rc.rkg.rule = pick(s, "rule", kRule, StopRule::held);
     rc.rkg.form = pick(s, "form", kForm, RkgForm::gill);
     rc.rkg_coefficients = pick(s, "coefficients", kCoef, RkgCoefficients::Exact);
-    rc.options.accel =
-        rc.rkg_coefficients == RkgCoefficients::Exact ? AccelMethod::CascadeExact : AccelMethod::CascadeTables;
   }
+  rc.options.accel = accelMethodOf(rc);
+  rc.state_bound = positiveOr(s, "state_bound", kDefaultStateBound);
   rc.options.coefficient_breaks = flagOr(s, "coefficient_breaks", true);
   rc.options.wind_breaks = flagOr(s, "wind_breaks", true);
   s.finish();
@@ -458,7 +459,31 @@ RunCase readRunCase(const std::string& file) {
   rc.initial = readInitial(doc, root);
   readOutput(optionalSection(root, "output"), rc);
   root.finish();
+  checkRunLimits(rc);
   return rc;
+}
+
+AccelMethod accelMethodOf(const RunCase& c) {
+  if (c.solver == SolverKind::Cvode) return AccelMethod::LU;
+  return c.rkg_coefficients == RkgCoefficients::Exact ? AccelMethod::CascadeExact : AccelMethod::CascadeTables;
+}
+
+void checkRunLimits(const RunCase& c) {
+  const double span = c.t_final - c.t0;
+  auto check = [&](double count, double limit, const std::string& key, const std::string& what) {
+    if (!(count <= limit))
+      throw InputError(c.file, key, 0, what + " gives " + formatNumber(count, 6) + " over " + formatNumber(span, 6) +
+                                           " s (limit " + formatNumber(limit, 6) + ")");
+  };
+  if (c.solver == SolverKind::Rkg) {
+    const double steps = span / c.rkg.dt;
+    check(steps, kMaxRkgSteps, "solver.dt", "dt = " + formatNumber(c.rkg.dt, 6) + " s: " + "the step count");
+    if (c.driver.sample_steps || !(c.driver.dt_out > 0))
+      check(steps, kMaxOutputSamples, "output.sample_steps", "a sample every step");
+  }
+  if (c.driver.dt_out > 0)
+    check(span / c.driver.dt_out, kMaxOutputSamples, "output.dt_out",
+          "dt_out = " + formatNumber(c.driver.dt_out, 6) + " s: the sample count");
 }
 
 std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
@@ -493,6 +518,7 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   a["solver.accel"] = nameOf(kAccel, c.options.accel);
   a["solver.coefficient_breaks"] = text(c.options.coefficient_breaks);
   a["solver.wind_breaks"] = text(c.options.wind_breaks);
+  a["solver.state_bound"] = text(c.state_bound);
   if (c.solver == SolverKind::Cvode) {
     const CvodeOptions& o = c.cvode;
     a["solver.method"] = nameOf(kMethod, o.method);

@@ -7,6 +7,7 @@
 
 #include "io/wind_io.hpp"
 #include "model/closed_loop.hpp"
+#include "model/divergence.hpp"
 #include "solvers/cvode_integrator.hpp"
 #include "solvers/hybrid_driver.hpp"
 #include "solvers/rkg.hpp"
@@ -41,6 +42,7 @@ struct RunCase {
   RkgCoefficients rkg_coefficients = RkgCoefficients::Exact;
   DriverOptions driver;             // dt_out, sample_steps, chatter guard (t0/t_final copied in)
   double eigen_dt = 0;              // > 0: Jacobian eigenvalues every eigen_dt seconds in /diagnostics
+  double state_bound = kDefaultStateBound;  // |state| beyond this (SI) ends the run failed (model/divergence.hpp)
 };
 
 // Throws InputError (file:line: key: what) on any malformed, missing, unknown or inconsistent key.
@@ -49,5 +51,11 @@ RunCase readRunCase(const std::string& file);
 
 // Every resolved setting as flat "section.key" -> text, for the /config group of output files.
 std::map<std::string, std::string> runCaseAttributes(const RunCase& c);
+
+// The right-hand-side method a case uses: LU on CVODE, the cascade (exact or tables) on RKG.
+AccelMethod accelMethodOf(const RunCase& c);
+// Resource limits (io/input_limits.hpp): RKG step count and output samples. Throws InputError
+// naming the key; readRunCase calls it, and the command line again after its overrides.
+void checkRunLimits(const RunCase& c);
 
 }  // namespace lvsim

@@ -115,7 +115,7 @@ void checkStatus(const std::string& path, const RunStatusInfo& s) {
 }
 
 void writeRoot(H5Writer& w, const RunStatusInfo& s, const ProvenanceAttrs& prov) {
-  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  writeProvenance(w, prov);
   w.setStringAttr("/", "integrator", s.integrator);
   w.setStringAttr("/", "status", s.ok ? "ok" : "failed");
   w.setStringAttr("/", "status_message", s.ok ? "" : s.message);

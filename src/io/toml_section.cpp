@@ -3,12 +3,39 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
+
+#include "io/input_limits.hpp"
+#include "io/number.hpp"
 
 namespace lvsim {
 
+namespace {
+
+// A TOML number within the magnitude every physical input stays below (kMaxMagnitude).
+std::optional<double> boundedNumber(const toml::node& n, std::string& why) {
+  const std::optional<double> v = tomlNumber(n);
+  if (!v) {
+    why = n.is_number() ? "not a finite number" : "expected a number";
+    return std::nullopt;
+  }
+  if (!withinMagnitude(*v)) {
+    why = "magnitude above " + std::string(kMaxMagnitudeText) + " (no physical input is this large)";
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::string trimCell(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+}  // namespace
+
 toml::table parseTomlFile(const std::string& file) {
-  if (!std::filesystem::exists(file)) throw InputError(file, "", 0, "cannot open file");
+  requireInputFile(file);
   try {
     return toml::parse_file(file);
   } catch (const toml::parse_error& e) {
@@ -17,30 +44,36 @@ toml::table parseTomlFile(const std::string& file) {
 }
 
 std::vector<double> readCsvColumn(const std::string& file, const std::string& column) {
+  requireInputFile(file, column);
   std::ifstream in(file);
   if (!in) throw InputError(file, column, 0, "cannot open CSV file");
   std::string lineText;
   long lineNo = 0, col = -1;
+  std::size_t nfields = 0;
   std::vector<double> out;
   while (std::getline(in, lineText)) {
     ++lineNo;
     if (lineText.empty() || lineText[0] == '#') continue;
     std::vector<std::string> cells;
     std::stringstream ss(lineText);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(trimCell(cell));
+    if (!lineText.empty() && lineText.back() == ',') cells.emplace_back();
     if (col < 0) {
       for (std::size_t i = 0; i < cells.size(); ++i)
         if (cells[i] == column) col = static_cast<long>(i);
       if (col < 0) throw InputError(file, column, lineNo, "no such column in the header");
+      nfields = cells.size();
       continue;
     }
-    if (static_cast<std::size_t>(col) >= cells.size())
-      throw InputError(file, column, lineNo, "row has no value in this column");
-    char* end = nullptr;
-    const double v = std::strtod(cells[col].c_str(), &end);
-    if (end == cells[col].c_str() || !std::isfinite(v))
-      throw InputError(file, column, lineNo, "not a finite number: '" + cells[col] + "'");
-    out.push_back(v);
+    if (cells.size() != nfields)  // ragged rows would shift columns silently
+      throw InputError(file, column, lineNo, "expected " + std::to_string(nfields) + " fields (as the header), found " +
+                                                 std::to_string(cells.size()));
+    std::string why;
+    const std::optional<double> v = parseDecimal(cells[col], &why);
+    if (!v) throw InputError(file, column, lineNo, why);
+    if (!withinMagnitude(*v))
+      throw InputError(file, column, lineNo, "magnitude above " + std::string(kMaxMagnitudeText));
+    out.push_back(*v);
   }
   if (col < 0) throw InputError(file, column, lineNo, "no header line");
   return out;
@@ -84,10 +117,12 @@ std::string TomlSection::stringOr(const std::string& key, const std::string& fal
   return has(key) ? string(key) : fallback;
 }
 
-long TomlSection::integer(const std::string& key) const {
+long TomlSection::integer(const std::string& key, long lo, long hi) const {
   const toml::node& n = node(key);
   if (!n.is_integer()) fail(key, "expected an integer");
-  return static_cast<long>(*n.value<int64_t>());
+  const std::optional<std::int64_t> v = tomlInteger(n, lo, hi);
+  if (!v) fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<long>(*v);
 }
 
 bool TomlSection::boolean(const std::string& key) const {
@@ -97,10 +132,10 @@ bool TomlSection::boolean(const std::string& key) const {
 }
 
 double TomlSection::toNumber(const toml::node& n, const std::string& key) const {
-  if (!n.is_number()) fail(key, "expected a number");
-  const double v = *n.value<double>();
-  if (!std::isfinite(v)) fail(key, "not a finite number");
-  return v;
+  std::string why;
+  const std::optional<double> v = boundedNumber(n, why);
+  if (!v) throw InputError(file_, keyPath(key), line(n), why);
+  return *v;
 }
 
 double TomlSection::number(const std::string& key) const { return toNumber(node(key), key); }
@@ -109,12 +144,7 @@ std::vector<double> TomlSection::numbers(const std::string& key) const {
   const toml::array* a = node(key).as_array();
   if (!a) fail(key, "expected an array of numbers");
   std::vector<double> out;
-  for (const toml::node& n : *a) {
-    if (!n.is_number()) throw InputError(file_, keyPath(key), line(n), "expected a number");
-    const double v = *n.value<double>();
-    if (!std::isfinite(v)) throw InputError(file_, keyPath(key), line(n), "not a finite number");
-    out.push_back(v);
-  }
+  for (const toml::node& n : *a) out.push_back(toNumber(n, key));
   return out;
 }
 
@@ -126,11 +156,7 @@ std::vector<std::vector<double>> TomlSection::matrix(const std::string& key) con
     const toml::array* r = row.as_array();
     if (!r) throw InputError(file_, keyPath(key), line(row), "expected an array of numbers");
     std::vector<double> v;
-    for (const toml::node& n : *r) {
-      if (!n.is_number() || !std::isfinite(*n.value<double>()))
-        throw InputError(file_, keyPath(key), line(n), "expected a finite number");
-      v.push_back(*n.value<double>());
-    }
+    for (const toml::node& n : *r) v.push_back(toNumber(n, key));
     out.push_back(std::move(v));
   }
   return out;

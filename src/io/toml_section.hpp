@@ -1,6 +1,7 @@
 #pragma once
 // Reading one TOML table with unit conversion, provenance and exact error locations. Every key
 // read is marked; finish() rejects the keys nobody asked for (unknown keys are errors).
+#include <limits>
 #include <set>
 #include <string>
 #include <toml++/toml.h>
@@ -21,7 +22,9 @@ class TomlSection {
   bool isArray(const std::string& key) const;
   std::string string(const std::string& key) const;
   std::string stringOr(const std::string& key, const std::string& fallback) const;
-  long integer(const std::string& key) const;
+  // An integer in [lo, hi] (never truncated: 4294967300 is an error where an int is meant).
+  long integer(const std::string& key, long lo = std::numeric_limits<int>::min(),
+               long hi = std::numeric_limits<int>::max()) const;
   bool boolean(const std::string& key) const;                     // true | false
   double number(const std::string& key) const;                    // a bare number
   double quantity(const std::string& key, Kind kind) const;       // {value, units}

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 
+#include "io/input_limits.hpp"
 #include "io/toml_section.hpp"
+#include "model/format.hpp"
 
 namespace lvsim {
 
@@ -32,7 +34,11 @@ std::vector<double> readNodes(const TomlSection& root) {
     const TomlSection n = root.section("nodes");
     const double from = n.number("from"), to = n.number("to"), step = n.number("step");
     if (!(step > 0) || !(to > from)) n.fail("step", "need step > 0 and to > from");
-    const long count = static_cast<long>(std::floor((to - from) / step + 1e-9));
+    const double span = std::floor((to - from) / step + 1e-9);
+    if (!(span < kMaxTimeNodes))
+      n.fail("step", "gives " + formatNumber(span + 1, 6) + " time nodes (limit " +
+                         std::to_string(kMaxTimeNodes) + ")");
+    const long count = static_cast<long>(span);
     for (long i = 0; i <= count; ++i) nodes.push_back(from + i * step);
     if (nodes.back() < to - 1e-9) nodes.push_back(to);
     if (n.has("extra")) {
@@ -46,6 +52,8 @@ std::vector<double> readNodes(const TomlSection& root) {
     nodes = root.numbers("nodes");
   }
   if (nodes.empty()) root.fail("nodes", "no time nodes");
+  if (static_cast<long>(nodes.size()) > kMaxTimeNodes)
+    root.fail("nodes", std::to_string(nodes.size()) + " time nodes (limit " + std::to_string(kMaxTimeNodes) + ")");
   if (long i = firstNonIncreasing(nodes); i >= 0)
     root.fail("nodes", "not strictly increasing at entry " + std::to_string(i + 1));
   return nodes;
@@ -71,8 +79,7 @@ void readTables(const TomlSection& s, VehicleDescription& v) {
 }
 
 void readEngines(const TomlSection& s, EngineSpec& e) {
-  e.n_E = static_cast<int>(s.integer("n_E"));
-  if (e.n_E < 1) s.fail("n_E", "must be at least 1");
+  e.n_E = static_cast<int>(s.integer("n_E", 1, 64));
   e.m_E = positiveQuantity(s, "m_E", Kind::Mass);
   e.l_E = s.quantity("l_E", Kind::Length);
   e.I_E = positiveQuantity(s, "I_E", Kind::Inertia);
@@ -165,8 +172,7 @@ void readBending(const TomlSection& s, BendingSpec& b) {
   b.provenance = s.provenance();
   if (model == "beam") {
     b.model = BendingSpec::Model::Beam;
-    b.elements = static_cast<int>(s.integer("elements"));
-    if (b.elements < 4) s.fail("elements", "need at least 4 elements");
+    b.elements = static_cast<int>(s.integer("elements", 4, kMaxBeamElements));
     b.zeta_b = readVec3(s, "zeta_b");
     b.mu_dry = readDistribution(s.section("mu_dry"), Kind::MassPerLength);
     b.EI = readDistribution(s.section("EI"), Kind::Stiffness);

@@ -1,6 +1,5 @@
 #include "io/wind_io.hpp"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +9,8 @@
 #include <set>
 
 #include "io/errors.hpp"
+#include "io/input_limits.hpp"
+#include "io/number.hpp"
 
 namespace lvsim {
 
@@ -43,9 +44,9 @@ class TomlReader {
     return number(node(t, key, full), full);
   }
   double number(const toml::node& n, const std::string& full) const {
-    const std::optional<double> v = n.is_number() ? n.value<double>() : std::nullopt;
-    if (!v) throw InputError(file_, full, lineOf(n), "must be a number");
-    if (!std::isfinite(*v)) throw InputError(file_, full, lineOf(n), "must be finite");
+    const std::optional<double> v = tomlNumber(n);
+    if (!v) throw InputError(file_, full, lineOf(n), n.is_number() ? "must be finite" : "must be a number");
+    if (!withinMagnitude(*v)) throw InputError(file_, full, lineOf(n), std::string("magnitude above ") + kMaxMagnitudeText);
     return *v;
   }
   std::string string(const toml::table& t, const std::string& key, const std::string& full) const {
@@ -157,6 +158,7 @@ struct CsvData {
 };
 
 CsvData readUnitCsv(const std::string& file, const std::vector<UnitColumn>& spec) {
+  requireInputFile(file);
   std::ifstream in(file);
   if (!in) throw InputError(file, "", 0, "cannot open file");
   CsvData d;
@@ -176,12 +178,12 @@ CsvData readUnitCsv(const std::string& file, const std::vector<UnitColumn>& spec
       nfields = f.size();
       for (std::size_t k = 0; k < f.size(); ++k) {
         const auto lb = f[k].find('[');
-        const std::string name = trim(f[k].substr(0, lb));
+        const std::string name = printable(trim(f[k].substr(0, lb)));
         std::string unit;
         if (lb != std::string::npos) {
           const auto rb = f[k].find(']', lb);
           if (rb == std::string::npos || trim(f[k].substr(rb + 1)) != "")
-            throw InputError(file, name, ln, "malformed header field '" + f[k] + "' (expected name[unit])");
+            throw InputError(file, name, ln, "malformed header field '" + printable(f[k]) + "' (expected name[unit])");
           unit = trim(f[k].substr(lb + 1, rb - lb - 1));
         }
         std::size_t c = 0;
@@ -192,7 +194,7 @@ CsvData readUnitCsv(const std::string& file, const std::vector<UnitColumn>& spec
         const auto u = spec[c].units.find(unit);
         if (u == spec[c].units.end())
           throw InputError(file, name, ln,
-                           (unit.empty() ? std::string("missing unit") : "unknown unit '" + unit + "'") +
+                           (unit.empty() ? std::string("missing unit") : "unknown unit '" + printable(unit) + "'") +
                                " (known: " + unitList(spec[c]) + ")");
         where[c] = static_cast<int>(k);
         factor[c] = u->second;
@@ -206,13 +208,11 @@ CsvData readUnitCsv(const std::string& file, const std::vector<UnitColumn>& spec
       throw InputError(file, "", ln, "expected " + std::to_string(nfields) + " fields, found " + std::to_string(f.size()));
     for (std::size_t c = 0; c < spec.size(); ++c) {
       const std::string& txt = f[static_cast<std::size_t>(where[c])];
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(txt.c_str(), &end);
-      if (txt.empty() || *end != '\0' || errno == ERANGE)
-        throw InputError(file, spec[c].name, ln, "not a number '" + txt + "'");
-      if (!std::isfinite(v)) throw InputError(file, spec[c].name, ln, "not a finite number '" + txt + "'");
-      d.col[c].push_back(v * factor[c]);
+      std::string why;
+      const std::optional<double> v = parseDecimal(txt, &why);
+      if (!v) throw InputError(file, spec[c].name, ln, why);
+      if (!withinMagnitude(*v)) throw InputError(file, spec[c].name, ln, std::string("magnitude above ") + kMaxMagnitudeText);
+      d.col[c].push_back(*v * factor[c]);
     }
     d.lines.push_back(ln);
   }
@@ -264,6 +264,7 @@ SyntheticSpec SyntheticWindData::spec(const std::string& envelope) const {
 }
 
 SyntheticWindData readSyntheticWindFile(const std::string& path) {
+  requireInputFile(path);
   toml::table root;
   try {
     root = toml::parse_file(path);

@@ -235,6 +235,22 @@ NodeDiagnostics diagnose(const Section2& c, Variant variant, const CascadeCoeffi
   return d;
 }
 
+// An input far outside its physical range can overflow a product to inf (then NaN): stop here,
+// naming the coefficient and the node, rather than hand it to a run or a listing.
+void requireFinite(const Section2& c, const CascadeCoefficients& f, const CascadeCoefficients& l) {
+  visitSection2([&](const FieldInfo& fi, double v) {
+    if (!std::isfinite(v))
+      throw std::domain_error(std::string("non-finite coefficient ") + fi.name +
+                              (fi.i ? "(" + std::to_string(fi.i) + (fi.k ? "," + std::to_string(fi.k) : "") + ")" : "") +
+                              " at " + at(c.t) + ": an input is outside its physical range");
+  }, c);
+  for (const CascadeCoefficients* k : {&f, &l})
+    for (std::size_t i = 0; i < k->K.size(); ++i)
+      if (!std::isfinite(k->K[i]))
+        throw std::domain_error("non-finite cascade coefficient K" + std::to_string(i) + " (gimbal " +
+                                (k == &f ? "free" : "held") + ") at " + at(c.t) + ": an input is outside its physical range");
+}
+
 }  // namespace
 
 double Tank::liquidHeight(double t) const { return liquid_mass(t) / (density * M_PI * radius * radius); }
@@ -337,6 +353,7 @@ DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant) {
     }
     const Section2 c = computeSection2(p, variant);
     CascadeCoefficients f = computeCascade(c, false), l = computeCascade(c, true);
+    requireFinite(c, f, l);
     r.diagnostics.push_back(diagnose(c, variant, f, l));
     r.points.push_back(p);
     r.coefficients.push_back(c);
