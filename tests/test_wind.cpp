@@ -303,7 +303,7 @@ TEST(WindCsv, MalformedFilesGiveOneLineErrorsWithFileLineColumn) {
       {"wind_missing_column.csv", ":2: direction: missing column"},
       {"wind_unknown_unit.csv", ":1: speed: unknown unit 'mph' (known: ft/s, kt, m/s)"},
       {"wind_nonmonotonic.csv", ":6: altitude: not strictly increasing (previous row 5)"},
-      {"wind_nan.csv", ":3: speed: not a finite number 'nan'"},
+      {"wind_nan.csv", ":3: speed: not a number 'nan'"},
       {"wind_bad_number.csv", ":3: direction: not a number '2O'"},
       {"wind_field_count.csv", ":3: expected 3 fields, found 2"},
       {"wind_direction_range.csv", ":3: direction: out of range"}};
