@@ -275,8 +275,11 @@ TEST_F(H5File, AbandonedRewriteKeepsPreviousFile) {
 TEST_F(H5File, UnwritableDirectoryIsClearError) {
   const std::string missing = file("no/such/dir/run.h5");
   const std::string msg = errorOf([&] { H5Writer w(missing); });
-  EXPECT_EQ(msg, missing + ": cannot create temporary file " + missing + ".tmp." +
-                     std::to_string(::getpid()) + ": No such file or directory");
+  const std::string prefix = missing + ": cannot create temporary file " + missing + ".tmp." +
+                             std::to_string(::getpid()) + ".",
+                    suffix = ": No such file or directory";
+  EXPECT_EQ(msg.rfind(prefix, 0), 0u) << msg;
+  EXPECT_EQ(msg.substr(msg.size() - suffix.size()), suffix) << msg;
   // /proc refuses new files even to root, for whom permission bits would not.
   const std::string proc = "/proc/lvsim_run.h5";
   EXPECT_NE(errorOf([&] { H5Writer w(proc); }).find(proc + ": cannot create temporary file"),

@@ -18,6 +18,12 @@ namespace lvsim {
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "h5file.hpp stores hid_t as std::int64_t");
 
+// HDF5's own exit handler closes every file still open, and crashes (H5F__close_cb) on a file
+// whose close already failed on a full disk. Every file is closed explicitly here (the writer's
+// commit or destructor, the reader's destructor), so the handler is never needed: it is switched
+// off before the library initialises (static initialisation, before main).
+const herr_t kNoHdf5Atexit = H5dont_atexit();
+
 namespace {
 
 // Owns one HDF5 identifier.
@@ -50,16 +56,19 @@ std::string hdf5Detail() {
   };
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &msg);
   H5Eclear2(H5E_DEFAULT);
+  // A file-driver message quotes time, buffer and sizes over two lines: keep its strerror text.
+  const std::string key = "error message = '";
+  const auto b = msg.find(key), e = b == std::string::npos ? b : msg.find('\'', b + key.size());
+  if (e != std::string::npos) msg = msg.substr(b + key.size(), e - b - key.size());
   return msg.empty() ? std::string() : " (HDF5: " + msg + ")";
 }
 
-// The strerror text HDF5 quotes in a file-driver message ("... error message = 'Permission denied'").
+// The strerror text of a file-driver failure, from hdf5Detail()'s " (HDF5: TEXT)".
 std::string systemError(const std::string& detail) {
-  const std::string key = "error message = '";
-  const auto b = detail.find(key);
-  const auto e = b == std::string::npos ? b : detail.find('\'', b + key.size());
-  return e == std::string::npos ? "directory missing or not writable" + detail
-                                : detail.substr(b + key.size(), e - b - key.size());
+  const std::string pre = " (HDF5: ";
+  if (detail.size() > pre.size() + 1 && detail.compare(0, pre.size(), pre) == 0)
+    return detail.substr(pre.size(), detail.size() - pre.size() - 1);
+  return "directory missing or not writable" + detail;
 }
 
 [[noreturn]] void writeFail(const std::string& file, const std::string& object, const std::string& what) {

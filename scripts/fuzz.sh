@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# libFuzzer harnesses of the input readers (fuzz/): build them (clang, ASan + UBSan, build-fuzz/)
+# and run each for SECONDS (default 60) from its seed corpus (configs/, tests/), in parallel jobs
+# of one process each. Any crash, sanitizer report, timeout (> 20 s per input) or out-of-memory is
+# a failure: the reproducer is left in build-fuzz/findings/ and must become a regression file in a
+# bad-input corpus (tests/bad_*). Prints executions and time per harness, and the total.
+#   scripts/fuzz.sh [SECONDS] [HARNESS...]     harnesses: vehicle case csv wind (default: all)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs=${1:-60}; shift || true
+harnesses=("$@"); [ ${#harnesses[@]} -gt 0 ] || harnesses=(vehicle case csv wind)
+dir=build-fuzz
+CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLVSIM_FUZZ=ON -DLVSIM_BENCH=OFF \
+  -DLVSIM_WERROR=OFF $(command -v ccache > /dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache) > /dev/null
+cmake --build "$dir" -j"$(nproc)" --target "${harnesses[@]/#/fuzz_}" > "$dir/build.log" 2>&1 || { tail -30 "$dir/build.log"; exit 1; }
+
+# Seed corpora: every file of the kind the harness reads, from configs/ and tests/ (good and bad).
+seed() {
+  case $1 in
+    vehicle) ls configs/*.toml tests/data/vehicle*.toml tests/bad_vehicles/*.toml ;;
+    case) ls configs/*case*.toml tests/data/case*.toml tests/bad_cases/*.toml ;;
+    csv) ls configs/saturn_v_as506/*.csv configs/wind/*.csv tests/data/*.csv tests/bad_csv/*.csv 2>/dev/null ;;
+    wind) ls configs/wind/*.toml tests/bad_wind/*.toml tests/bad_cases/wind*.toml 2>/dev/null ;;
+  esac
+}
+mkdir -p "$dir/findings"
+total=0; status=0
+for h in "${harnesses[@]}"; do
+  corpus=$dir/corpus/$h; mkdir -p "$corpus"
+  for f in $(seed "$h"); do cp "$f" "$corpus/"; done
+  # dict: TOML/CSV tokens help the mutator reach the number parser and the table checks.
+  log=$dir/fuzz_$h.log
+  start=$(date +%s)
+  if ! "$dir/fuzz_$h" -max_total_time="$secs" -timeout=20 -rss_limit_mb=2048 -max_len=16384 \
+      -artifact_prefix="$dir/findings/$h-" -print_final_stats=1 "$corpus" > "$log" 2>&1; then
+    echo "FAIL fuzz_$h: finding in $dir/findings/ (log $log)"; grep -m3 -E "ERROR|runtime error|Timeout|out-of-memory|terminate" "$log" || true
+    status=1
+  fi
+  n=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1); n=${n:-0}
+  echo "fuzz_$h: $n executions in $(( $(date +%s) - start )) s"
+  total=$((total + n))
+done
+echo "fuzz: $total executions in total"
+exit $status
