@@ -22,6 +22,7 @@ int runData(const DataArgs& a, int argc, char** argv) {
     DataProgramResult r;
     try {
       r = runDataProgram(v, variant);
+      if (!r.cascade_error.empty()) throw std::domain_error(r.cascade_error);  // the listing needs it
     } catch (const std::domain_error& e) {
       throw InputError(a.vehicle, "", 0, e.what());
     }

@@ -79,6 +79,12 @@ RunSetup buildRun(const RunCase& c) {
   } catch (const std::domain_error& e) {
     throw InputError(vehicle_file, "", 0, e.what());
   }
+  if (!s.data.cascade_error.empty()) {
+    if (c.solver == SolverKind::Rkg)
+      throw InputError(vehicle_file, "", 0, s.data.cascade_error + " (the RKG path needs the cascade)");
+    std::cerr << "lvsim run: warning: " << vehicle_file << ": " << s.data.cascade_error
+              << " (not used: CVODE runs the LU path)\n";
+  }
   std::vector<double> times;
   for (const Section2& sc : s.data.coefficients) times.push_back(sc.t);
   CoefficientTable table(times, s.data.coefficients, c.interp);
@@ -94,8 +100,8 @@ RunSetup buildRun(const RunCase& c) {
   Table1D alpha_w;
   try {
     alpha_w = windAngle(c, s.data, s.wind_description);
-  } catch (const InputError&) {
-    throw;
+  } catch (const InputError& e) {  // the profile file's own error, located in the case as well
+    throw InputError(c.file, "wind.profile", 0, e.what());
   } catch (const std::exception& e) {
     throw InputError(c.file, "wind", 0, e.what());
   }

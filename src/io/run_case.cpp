@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -83,9 +84,7 @@ double nonNegativeOr(const TomlSection& s, const std::string& key, double fallba
 
 long integerAtLeast(const TomlSection& s, const std::string& key, long fallback, long lowest) {
   if (!s.has(key)) return fallback;
-  const long v = s.integer(key);
-  if (v < lowest) s.fail(key, "must be >= " + std::to_string(lowest));
-  return v;
+  return s.integer(key, lowest, std::numeric_limits<int>::max());
 }
 
 // A file named relative to the case file's directory; it must exist.
@@ -206,8 +205,7 @@ GainSchedule readGains(const TomlSection& control) {
 
 ControlConfig readControl(const TomlSection& s) {
   ControlConfig c;
-  const long option = s.integer("option");
-  if (option != 1 && option != 2) s.fail("option", "must be 1 or 2");
+  const long option = s.integer("option", 1, 2);
   c.option = static_cast<ControlOption>(option);
   if (c.option == ControlOption::Two && s.has("notch")) s.fail("notch", "F_N exists in Option 1 only");
   c.notch = pick(s, "notch", kNotch, NotchOption::A);

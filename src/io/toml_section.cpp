@@ -227,7 +227,12 @@ TimeTable TomlSection::timeTable(const std::string& key, Kind kind) const {
   if (long i = firstNonIncreasing(t); i >= 0)
     s.fail("t", "times not strictly increasing at entry " + std::to_string(i + 1));
   for (double& x : v) x *= f;
-  TimeTable tt{Table1D(std::move(t), std::move(v)), s.provenance()};
+  TimeTable tt;
+  try {
+    tt = TimeTable{Table1D(std::move(t), std::move(v)), s.provenance()};
+  } catch (const std::invalid_argument& e) {
+    s.fail("value", e.what());
+  }
   s.finish();
   return tt;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <ostream>
@@ -306,6 +307,11 @@ SyntheticWindData readSyntheticWindFile(const std::string& path) {
     if (!s->is_table()) throw InputError(path, "sampling", lineOf(*s), "must be a table");
     r.allowOnly(*s->as_table(), "sampling.", {"sample_step_m"});
     d.sample_step = r.number(*s->as_table(), "sample_step_m", "sampling.sample_step_m");
+    double span = 0;  // the profile is sampled over the envelopes' altitude range
+    for (const auto& [name, t] : d.envelopes) span = std::max(span, t.x().back() - t.x().front());
+    if (d.sample_step > 0 && !(span / d.sample_step <= kMaxOutputSamples))
+      throw InputError(path, "sampling.sample_step_m", lineOf(*s), "gives " + std::to_string(static_cast<long long>(std::min(span / d.sample_step, 1e18))) +
+                                                                 " profile knots (limit " + std::to_string(static_cast<long>(kMaxOutputSamples)) + ")");
   }
   for (const auto& [name, t] : d.envelopes) d.spec(name);  // validates every combination now
   return d;
@@ -319,7 +325,11 @@ WindProfile readMeasuredWindCsv(const std::string& path) {
   requireIncreasing(path, d, 0, "altitude");
   requireRange(path, d, 1, "speed", 0.0, 1e3);
   requireRange(path, d, 2, "direction", 0.0, 360.0);
-  return measuredProfile(d.col[0], d.col[1], d.col[2], std::filesystem::path(path).filename().string());
+  try {
+    return measuredProfile(d.col[0], d.col[1], d.col[2], std::filesystem::path(path).filename().string());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, "", 0, e.what());
+  }
 }
 
 ReferenceTrajectory readTrajectoryCsv(const std::string& path, Interp interp) {
@@ -332,7 +342,11 @@ ReferenceTrajectory readTrajectoryCsv(const std::string& path, Interp interp) {
   CsvData d = readUnitCsv(path, spec);
   requireIncreasing(path, d, 0, "t");
   for (std::size_t c : {2u, 3u, 4u}) requireRange(path, d, c, spec[c].name, 0.0, 1e12);
-  return ReferenceTrajectory::fromColumns(d.col[0], d.col[1], d.col[2], d.col[3], d.col[4], d.col[5], interp);
+  try {
+    return ReferenceTrajectory::fromColumns(d.col[0], d.col[1], d.col[2], d.col[3], d.col[4], d.col[5], interp);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, "", 0, e.what());
+  }
 }
 
 WindTrigger parseWindTrigger(const std::string& s) {

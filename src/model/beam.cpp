@@ -199,7 +199,7 @@ BeamModes computeBeamModes(const BeamModel& b, int nModes, int nElements) {
     EIbar += 0.5 * (b.EI[k] + b.EI[k + 1]) * (b.x[k + 1] - b.x[k]);
   const double sigma = 500.0 * (EIbar / L) / (rp.m / L * std::pow(L, 4));
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(mat.M, mat.K + sigma * mat.M);
-  if (es.info() != Eigen::Success) throw std::runtime_error("beam eigensolver failed");
+  if (es.info() != Eigen::Success) throw std::invalid_argument("bending: FE beam eigensolver failed (mu or EI out of range?)");
   const auto lambda = [&](Eigen::Index j) { return 1.0 / es.eigenvalues()(n - 1 - j) - sigma; };
   // What is left is roundoff in K itself: the rigid Rayleigh quotients r^T K r / r^T M r carry about
   // eps * sum_i K_ii / m (deflection DOFs); the allowance is 10x that plus 1e-9 of the first elastic one.

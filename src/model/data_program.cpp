@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "model/beam.hpp"
@@ -236,19 +237,23 @@ NodeDiagnostics diagnose(const Section2& c, Variant variant, const CascadeCoeffi
 }
 
 // An input far outside its physical range can overflow a product to inf (then NaN): stop here,
-// naming the coefficient and the node, rather than hand it to a run or a listing.
-void requireFinite(const Section2& c, const CascadeCoefficients& f, const CascadeCoefficients& l) {
+// naming the coefficient and the node, rather than hand it to the cascade, a run or a listing.
+const char* const kOutOfRange = ": an input is outside its physical range";
+
+void requireFinite(const Section2& c) {
   visitSection2([&](const FieldInfo& fi, double v) {
     if (!std::isfinite(v))
       throw std::domain_error(std::string("non-finite coefficient ") + fi.name +
                               (fi.i ? "(" + std::to_string(fi.i) + (fi.k ? "," + std::to_string(fi.k) : "") + ")" : "") +
-                              " at " + at(c.t) + ": an input is outside its physical range");
+                              " at " + at(c.t) + kOutOfRange);
   }, c);
-  for (const CascadeCoefficients* k : {&f, &l})
-    for (std::size_t i = 0; i < k->K.size(); ++i)
-      if (!std::isfinite(k->K[i]))
-        throw std::domain_error("non-finite cascade coefficient K" + std::to_string(i) + " (gimbal " +
-                                (k == &f ? "free" : "held") + ") at " + at(c.t) + ": an input is outside its physical range");
+}
+
+void requireFinite(const CascadeCoefficients& k, bool locked, double t) {
+  for (std::size_t i = 0; i < k.K.size(); ++i)
+    if (!std::isfinite(k.K[i]))
+      throw std::domain_error("non-finite cascade coefficient K" + std::to_string(i) + " (gimbal " +
+                              (locked ? "held" : "free") + ") at " + at(t) + kOutOfRange);
 }
 
 }  // namespace
@@ -352,8 +357,17 @@ DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant) {
       throw std::domain_error(std::string(e.what()) + " at " + at(t));
     }
     const Section2 c = computeSection2(p, variant);
-    CascadeCoefficients f = computeCascade(c, false), l = computeCascade(c, true);
-    requireFinite(c, f, l);
+    requireFinite(c);
+    CascadeCoefficients f, l;
+    try {  // the cascade serves the RKG path and the listing; the LU path runs without it
+      f = computeCascade(c, false), l = computeCascade(c, true);
+      requireFinite(f, false, t);
+      requireFinite(l, true, t);
+    } catch (const std::domain_error& e) {
+      if (r.cascade_error.empty()) r.cascade_error = e.what();
+      f = l = CascadeCoefficients{};
+      f.cond_A_se = l.cond_A_se = std::numeric_limits<double>::infinity();
+    }
     r.diagnostics.push_back(diagnose(c, variant, f, l));
     r.points.push_back(p);
     r.coefficients.push_back(c);

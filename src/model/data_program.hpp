@@ -24,13 +24,18 @@ struct DataProgramResult {
   std::vector<CascadeCoefficients> cascade_free, cascade_locked;
   std::vector<NodeDiagnostics> diagnostics;
   std::vector<std::string> placeholders;  // inputs graded E or R
+  // The first node's cascade failure (A_se or Q singular, a non-finite K); empty if none. Those
+  // nodes hold zero cascade sets with cond_A_se = inf: `lvsim data` and the RKG path reject the
+  // result, the LU path (CVODE) does not use the cascade.
+  std::string cascade_error;
 };
 
 // Evaluates the description at t (tables, slosh, modes, aero integrals, bending moment).
 PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t);
 
 // Runs the Data Program at every node. Throws std::domain_error naming the time and what failed
-// (singular slosh pivot, mass matrix not positive definite in the resolved variant ...).
+// (mass matrix not positive definite in the resolved variant, a non-finite coefficient ...); a
+// cascade failure is reported in cascade_error instead.
 DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant);
 
 // Aero integrals of a normal-force distribution dC_Nalpha/dx (piecewise linear on x) against mode
