@@ -83,4 +83,15 @@ done
 [ -c /dev/null ] || bad "/dev/null was replaced"
 clean "$tmp" fifo "-o fifo"; ls /dev | grep -q "^null\.tmp" && bad "temporary file left in /dev"
 echo "ok   non-regular -o targets refused (exit 4), left as they were"
+# --- an input over 64 KiB (the input text is a dataset, not an attribute of the 64 KiB header).
+{ cat "$tmp/vehicle_small.toml"; for i in $(seq 1 1500); do echo "# padding line $i: the input text must be kept whole, whatever its size"; done; } > "$tmp/big.toml"
+"$lvsim" data "$tmp/big.toml" -o "$tmp/big.h5" > /dev/null 2> "$tmp/err" || bad "input over 64 KiB: $(cat "$tmp/err")"
+/usr/bin/python3 - "$tmp/big.h5" "$tmp/big.toml" <<'PY' || fail=1
+import sys, h5py
+text = h5py.File(sys.argv[1], "r")["input_text"][()]
+text = text.decode() if isinstance(text, bytes) else text
+if text != open(sys.argv[2]).read() or len(text) <= 65536:
+    print("FAIL: input_text dataset (%d characters) is not the whole input" % len(text)); sys.exit(1)
+print("ok   input over 64 KiB: input_text dataset of %d characters, identical to the file" % len(text))
+PY
 exit $fail

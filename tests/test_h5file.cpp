@@ -238,7 +238,7 @@ TEST_F(H5File, AbandonedWriterLeavesNoFile) {
   {
     H5Writer w(path);
     w.writeScale("trajectory", "time", {0.0, 1.0}, "s", "flight time");
-    EXPECT_EQ(w.tempPath(), path + ".tmp." + std::to_string(::getpid()));
+    EXPECT_EQ(w.tempPath().rfind(path + ".tmp." + std::to_string(::getpid()) + ".", 0), 0u);  // .tmp.PID.N
     EXPECT_TRUE(fs::exists(w.tempPath()));  // the data go to the temporary name ...
     EXPECT_FALSE(fs::exists(path));         // ... never to the requested one before commit
   }
