@@ -10,8 +10,10 @@ cd "$(dirname "$0")/.."
 secs=${1:-60}; shift || true
 harnesses=("$@"); [ ${#harnesses[@]} -gt 0 ] || harnesses=(vehicle case csv wind)
 dir=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLVSIM_FUZZ=ON -DLVSIM_BENCH=OFF \
-  -DLVSIM_WERROR=OFF $(command -v ccache > /dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache) > /dev/null
+# -O1 without debug info: the build is the slow part of a short slice (Eigen under ASan); the
+# sanitizer reports still name functions and lines (-gline-tables-only).
+CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" \
+  -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" -DLVSIM_FUZZ=ON -DLVSIM_BENCH=OFF -DLVSIM_WERROR=OFF $(command -v ccache > /dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache) > /dev/null
 cmake --build "$dir" -j"$(nproc)" --target "${harnesses[@]/#/fuzz_}" > "$dir/build.log" 2>&1 || { tail -30 "$dir/build.log"; exit 1; }
 
 # Seed corpora: every file of the kind the harness reads, from configs/ and tests/ (good and bad).

@@ -2,7 +2,9 @@
 # Status honesty (issue 13): the yaw-plane measured-wind case in RKG `tables` mode diverges and must
 # end `failed` with the flag "diverged", the time and the worst components, exit 3; the same case
 # on RKG `exact` and on CVODE stays bounded (exit 0), so the check does not reject a good run.
-# `lvsim compare` refuses the failed run (exit 2) unless --allow-failed.
+# `lvsim compare` refuses the failed run (exit 2) unless --allow-failed. A singular slosh-station
+# matrix A_se (coincident slosh stations) does not stop a CVODE run, which never uses the cascade,
+# and is an error on RKG; /config records the acceleration method of an overridden solver.
 set -u
 lvsim=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -29,5 +31,23 @@ sed -i "s|\.\./\.\./configs|$src/configs|; s|^vehicle = \"|vehicle = \"$src/test
 "$lvsim" compare "$tmp/tables.h5" "$tmp/exact.h5" > /dev/null 2> "$tmp/err"; expect_rc 2 $? "compare of a failed run"
 grep -q "allow-failed" "$tmp/err" || { echo "FAIL: compare message: $(cat "$tmp/err")"; fail=1; }
 "$lvsim" compare "$tmp/tables.h5" "$tmp/exact.h5" --allow-failed > /dev/null; expect_rc 0 $? "compare --allow-failed"
-[ $fail -eq 0 ] && echo "ok: tables run failed (exit 3, diverged); exact and cvode ok; compare refuses it"
+
+# Singular A_se: CVODE runs (a one-line warning), RKG refuses (exit 2).
+sed "s|^vehicle = .*|vehicle = \"$src/tests/bad_vehicles/coincident_slosh_stations.toml\"|" "$src/tests/data/case_small.toml" > "$tmp/singular.toml"
+"$lvsim" run "$tmp/singular.toml" -o "$tmp/singular.h5" > /dev/null 2> "$tmp/err"; expect_rc 0 $? "cvode run, singular A_se"
+grep -q "warning: .*A_se is singular.*CVODE runs the LU path" "$tmp/err" || { echo "FAIL: no warning: $(cat "$tmp/err")"; fail=1; }
+"$lvsim" run "$tmp/singular.toml" -o "$tmp/singular_rkg.h5" --solver rkg --dt 0.001 > /dev/null 2> "$tmp/err"
+expect_rc 2 $? "rkg run, singular A_se"
+grep -q "the RKG path needs the cascade" "$tmp/err" || { echo "FAIL: rkg message: $(cat "$tmp/err")"; fail=1; }
+
+# --solver rkg on a CVODE case: /config records the cascade, not "lu".
+"$lvsim" run "$src/tests/data/case_small.toml" -o "$tmp/override.h5" --solver rkg --dt 0.001 > /dev/null; expect_rc 0 $? "override run"
+/usr/bin/python3 - "$tmp/override.h5" <<'PY' || fail=1
+import sys, h5py
+v = h5py.File(sys.argv[1], "r")["config"].attrs["solver.accel"]
+v = v.decode() if isinstance(v, bytes) else v
+print("--solver rkg: /config solver.accel =", v)
+sys.exit(0 if v == "cascade-exact" else 1)
+PY
+[ $fail -eq 0 ] && echo "ok: tables run failed (exit 3, diverged); exact and cvode ok; compare refuses it; singular A_se; accel"
 exit $fail
