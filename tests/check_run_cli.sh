@@ -43,7 +43,7 @@ PY
 "$lvsim" compare "$tmp/rkg.h5" "$tmp/cvode.h5" --vars beta,phi,Y,eta_1,Ys_1 --tol 1e-3 > "$tmp/cmp.txt" \
   || { cat "$tmp/cmp.txt"; fail "compare"; }
 
-"$lvsim" run "$src/tests/data/case_fail.toml" -o "$tmp/fail.h5" 2> "$tmp/err"; rc=$?
+"$lvsim" run "$src/tests/data/case_fail.toml" -o "$tmp/fail.h5" -q 2> "$tmp/err"; rc=$?  # -q: no placeholder warning
 [ $rc -eq 3 ] || fail "forced failure exit code $rc (expected 3)"
 [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "failure message is not one line: $(cat "$tmp/err")"
 grep -q "case_fail.toml" "$tmp/err" || fail "failure message does not name the case: $(cat "$tmp/err")"

@@ -7,6 +7,7 @@
 #include "cli/cmd_data.hpp"
 #include "cli/cmd_run.hpp"
 #include "cli/cmd_wind.hpp"
+#include "cli/verbosity.hpp"
 #include "lvsim/version.hpp"
 
 namespace lvsim {
@@ -19,6 +20,7 @@ int runCli(int argc, char** argv) {
   addRunCommand(app, argc, argv);
   addCompareCommand(app, argc, argv);
   addWindCommand(app, argc, argv);
+  addVerbosityFlags(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/provenance.hpp"
+#include "cli/verbosity.hpp"
 
 namespace lvsim {
 
@@ -18,7 +19,7 @@ struct CompareArgs {
 int runCompare(const CompareArgs& c, int argc, char** argv) {
   try {
     const CompareResult r = compareRuns(c.a, c.b, c.opt);
-    printCompareTable(std::cout, r);
+    if (verbosity() != Verbosity::quiet) printCompareTable(std::cout, r);  // -q: exit code and files only
     if (!c.csv.empty()) writeCompareCsv(c.csv, r);
     if (!c.h5.empty()) writeCompareH5(c.h5, r, makeProvenance(argc, argv, {}));
     return compareExitCode(r, c.tol, std::cerr);

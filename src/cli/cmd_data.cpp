@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/provenance.hpp"
+#include "cli/verbosity.hpp"
 #include "io/errors.hpp"
 #include "io/vehicle_toml.hpp"
 
@@ -28,8 +29,11 @@ int runData(const DataArgs& a, int argc, char** argv) {
     const ProvenanceAttrs prov = makeProvenance(argc, argv, {a.vehicle});
     writeDataProgramH5(a.output, r, prov);
     if (!a.listing.empty()) writeDataProgramListing(a.listing, r, prov);
-    std::cout << "lvsim data: " << r.points.size() << " time nodes, " << r.placeholders.size()
-              << " placeholder inputs -> " << a.output << "\n";
+    if (verbosity() == Verbosity::verbose)
+      for (const std::string& p : r.placeholders) std::cerr << "lvsim data:   placeholder: " << p << "\n";
+    if (verbosity() != Verbosity::quiet)
+      std::cout << "lvsim data: " << r.points.size() << " time nodes, " << r.placeholders.size()
+                << " placeholder inputs -> " << a.output << "\n";
     return 0;
   } catch (const InputError& e) {
     std::cerr << "lvsim data: " << e.what() << "\n";

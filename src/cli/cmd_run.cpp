@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "cli/provenance.hpp"
+#include "cli/run_report.hpp"
+#include "cli/verbosity.hpp"
 #include "cli/run_setup.hpp"
 #include "io/errors.hpp"
 #include "io/run_output.hpp"
@@ -15,6 +17,7 @@ namespace {
 struct RunArgs {
   std::string case_file, output, solver, method, breakpoints;
   double dt = 0, rtol = 0;
+  bool list_states = false;
 };
 
 // Command-line overrides of the case file (recorded in the output's command_line and /config).
@@ -59,7 +62,7 @@ std::string integratorName(const RunCase& c) {
   return c.cvode.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
 }
 
-RunStatusInfo runCvode(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
+RunStatusInfo runCvode(RunSetup& s, Observer& rec, SolverStats& stats) {
   const RunCase& c = s.run_case;
   DriverOptions d = c.driver;
   d.t0 = c.t0, d.t_final = c.t_final;
@@ -76,7 +79,7 @@ RunStatusInfo runCvode(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
   return st;
 }
 
-RunStatusInfo runFixedStep(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
+RunStatusInfo runFixedStep(RunSetup& s, const RunRecorder& rec, ProgressObserver& obs, SolverStats& stats) {
   const RunCase& c = s.run_case;
   RkgOptions o = c.rkg;
   o.t_end = c.t_final;
@@ -84,7 +87,7 @@ RunStatusInfo runFixedStep(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
   Eigen::VectorXd y = s.y0;
   RunStatusInfo st;
   try {
-    stats.addSegment(runRkg(*s.model, c.t0, y, o, rec.rkgSampleFn(), rec.rkgEventFn()));
+    stats.addSegment(runRkg(*s.model, c.t0, y, o, obs.rkgSampleFn(), obs.rkgEventFn()));
   } catch (const std::exception& e) {  // chattering or a non-finite state: keep what was computed
     st.ok = false;
     st.message = e.what();
@@ -96,24 +99,42 @@ RunStatusInfo runFixedStep(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
 
 int runCase(const RunArgs& a, int argc, char** argv) {
   try {
+    if (a.output.empty() && !a.list_states) throw InputError("", "--output", 0, "required (the HDF5 run file)");
     RunCase c = readRunCase(a.case_file);
     applyOverrides(a, c);
     RunSetup s = buildRun(c);
+    if (a.list_states) {
+      printStateList(std::cout, *s.model);
+      return 0;
+    }
+    const std::string warning = placeholderWarning(s);
+    if (!warning.empty() && verbosity() != Verbosity::quiet) std::cerr << "lvsim run: " << warning << "\n";
+    if (verbosity() == Verbosity::verbose)
+      for (const std::string& p : s.placeholders) std::cerr << "lvsim run:   placeholder: " << p << "\n";
     RunRecorder rec = makeRecorder(*s.model, c.eigen_dt);
     SolverStats stats;
-    RunStatusInfo st = c.solver == SolverKind::Cvode ? runCvode(s, rec, stats) : runFixedStep(s, rec, stats);
+    RunStatusInfo st;
+    {
+      ProgressObserver obs(rec, c.t_final);
+      st = c.solver == SolverKind::Cvode ? runCvode(s, obs, stats) : runFixedStep(s, rec, obs, stats);
+    }
     st.integrator = integratorName(c);
     st.variant = c.variant == Variant::Resolved ? "resolved" : "1967-literal";
     st.impact_law = c.stop.impact == ImpactLaw::Seed ? "seed" : "momentum";
     st.stop_rule = c.solver == SolverKind::Rkg ? toString(c.rkg.rule) : "event";
-    writeRunH5(a.output, rec.record(), stats, st, runCaseAttributes(c), makeProvenance(argc, argv, s.input_files));
+    std::map<std::string, std::string> config = runCaseAttributes(c);
+    ProvenanceAttrs prov = makeProvenance(argc, argv, s.input_files);
+    addResolvedAttributes(s, config, prov);
+    writeRunH5(a.output, rec.record(), stats, st, config, prov);
     if (!st.ok) {
       std::cerr << "lvsim run: " << a.case_file << ": solver failed: " << st.message << " (partial results in "
                 << a.output << ")\n";
       return 3;
     }
-    std::cout << "lvsim run: " << st.integrator << ", " << rec.record().t.size() << " samples, "
-              << rec.record().events.size() << " events, " << stats.total["steps"] << " steps -> " << a.output << "\n";
+    if (verbosity() != Verbosity::quiet)
+      std::cout << "lvsim run: " << st.integrator << ", " << rec.record().t.size() << " samples, "
+                << rec.record().events.size() << " events, " << stats.total["steps"] << " steps -> " << a.output
+                << "\n";
     return 0;
   } catch (const InputError& e) {
     std::cerr << "lvsim run: " << e.what() << "\n";
@@ -130,7 +151,8 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* sub = app.add_subcommand("run", "Simulation: the closed-loop vehicle through a case, CVODE or RKG");
   sub->add_option("case", args->case_file, "case file (TOML)")->required();  // the reader reports a missing file in one line
-  sub->add_option("-o,--output", args->output, "HDF5 run file")->required();
+  sub->add_option("-o,--output", args->output, "HDF5 run file (required unless --list-states)");
+  sub->add_flag("--list-states", args->list_states, "list the states and outputs of the case's model (name, units) and exit");
   sub->add_option("--solver", args->solver, "override the case's solver")->check(CLI::IsMember({"cvode", "rkg"}));
   sub->add_option("--method", args->method, "override the CVODE method")->check(CLI::IsMember({"bdf", "adams"}));
   sub->add_option("--dt", args->dt, "RKG step (s)")->check(CLI::PositiveNumber);

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "cli/provenance.hpp"
+#include "cli/verbosity.hpp"
 #include "io/h5file.hpp"
 #include "io/vehicle_toml.hpp"
 #include "io/wind_io.hpp"
@@ -93,7 +94,7 @@ void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
   if (!o.trajectory.empty()) traj = readTrajectoryCsv(o.trajectory, interp);
   if (!o.vehicle.empty()) traj = vehicleTrajectory(o.vehicle, interp);
   const WindSetup s = buildWindSetup(c, traj ? &*traj : nullptr);
-  if (s.placeholder)
+  if (s.placeholder && verbosity() != Verbosity::quiet)
     std::cerr << "lvsim wind: WARNING: " << c.profile_file << " is flagged placeholder (not criteria data)\n";
 
   const std::string what = !o.what.empty() ? o.what : traj ? "alpha" : "profile";

@@ -1,13 +1,19 @@
 #pragma once
 // The provenance attributes every output file carries.
 #include <string>
+#include <vector>
 
 #include "io/data_output.hpp"
 
 namespace lvsim {
 
-// Version, git commit, compiler, library versions, creation time, command line and the full text
-// of each input file (as input_text, input_text_2 ...).
+// Version, git commit, compiler, library versions, creation time, command line and, per input file
+// (suffix "", "_2", "_3" ...): input_file (the path as given), input_relpath (relative to the
+// directory holding every input: extracted under one directory the files find each other again),
+// input_text (its full text) and input_sha256 (of that text).
 ProvenanceAttrs makeProvenance(int argc, char** argv, const std::vector<std::string>& input_files);
+
+// SHA-256 (FIPS 180-4) of `data` as 64 lowercase hex digits.
+std::string sha256Hex(const std::string& data);
 
 }  // namespace lvsim

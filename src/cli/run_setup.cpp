@@ -17,14 +17,16 @@ ReferenceTrajectory trajectoryOf(const DataProgramResult& r) {
   return ReferenceTrajectory::fromColumns(t, h, V, M, q, chi);
 }
 
-Table1D windAngle(const RunCase& c, const DataProgramResult& r, std::string& description) {
+Table1D windAngle(const RunCase& c, const DataProgramResult& r, RunSetup& s) {
   if (c.wind.kind == "none") {
-    description = "calm";
+    s.wind_description = "calm";
     return Table1D({r.points.front().t}, {0.0});
   }
   const ReferenceTrajectory traj = trajectoryOf(r);
   const WindSetup setup = buildWindSetup(c.wind, &traj);
-  description = setup.description;
+  s.wind_description = setup.description;
+  s.wind_t_ref = setup.t_ref, s.wind_h_ref = setup.h_ref;
+  if (setup.placeholder) s.placeholders.push_back("wind profile " + c.wind.profile_file + " [placeholder]");
   const WindExcitation ex = makeWindExcitation(c.wind, setup, traj);
   // alpha_w at the Data Program nodes (V, chi_c and altitude are linear between them) plus every
   // profile breakpoint crossed (alphaWTable adds them): knots that are breakpoints anyway.
@@ -40,12 +42,15 @@ RunSetup buildRun(const RunCase& c) {
   s.run_case = c;
   const std::string& vehicle_file = c.vehicle;  // readRunCase resolved it against the case file
   s.input_files = {c.file, vehicle_file};
+  if (c.wind.kind != "none") s.input_files.push_back(c.wind.profile_file);
+  if (!c.aero_table.empty()) s.input_files.push_back(c.aero_table);
   const VehicleDescription v = readVehicleToml(vehicle_file);
   try {
     s.data = runDataProgram(v, c.variant);
   } catch (const std::domain_error& e) {
     throw InputError(vehicle_file, "", 0, e.what());
   }
+  for (const std::string& p : s.data.placeholders) s.placeholders.push_back("vehicle " + p);
   std::vector<double> times;
   for (const Section2& sc : s.data.coefficients) times.push_back(sc.t);
   CoefficientTable table(times, s.data.coefficients, c.interp);
@@ -57,7 +62,7 @@ RunSetup buildRun(const RunCase& c) {
   }
   Table1D alpha_w;
   try {
-    alpha_w = windAngle(c, s.data, s.wind_description);
+    alpha_w = windAngle(c, s.data, s);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -74,7 +79,11 @@ RunSetup buildRun(const RunCase& c) {
   s.y0 = Eigen::VectorXd::Zero(s.model->size());
   for (const auto& [name, value] : c.initial.values) {
     auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw InputError(c.file, "initial." + name, 0, "no such state in this configuration");
+    if (it == names.end()) {
+      std::string valid;
+      for (const std::string& n : names) valid += (valid.empty() ? "" : " ") + n;
+      throw InputError(c.file, "initial." + name, 0, "no such state in this configuration (states: " + valid + ")");
+    }
     s.y0(it - names.begin()) = value;
   }
   if (c.stop.enabled && std::abs(s.y0(kBeta)) > c.stop.beta_max)

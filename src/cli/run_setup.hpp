@@ -1,6 +1,7 @@
 #pragma once
 // Wiring of a run: case -> vehicle -> Data Program -> coefficient tables, wind -> the closed-loop
 // model and its initial state. Shared by `lvsim run` and the tests of the run paths.
+#include <limits>
 #include <memory>
 
 #include "io/run_case.hpp"
@@ -14,7 +15,10 @@ struct RunSetup {
   std::unique_ptr<ClosedLoopVehicle> model;
   Eigen::VectorXd y0;
   std::string wind_description;
-  std::vector<std::string> input_files;  // case, vehicle (for provenance)
+  double wind_t_ref = std::numeric_limits<double>::quiet_NaN();  // resolved trigger time (s), synthetic kinds
+  double wind_h_ref = std::numeric_limits<double>::quiet_NaN();  // resolved reference altitude (m)
+  std::vector<std::string> input_files;   // case, vehicle, wind profile, aero table (for provenance)
+  std::vector<std::string> placeholders;  // inputs marked placeholder: vehicle (grade E/R/GAP), wind file
 };
 
 // Throws InputError naming the case or vehicle file on anything malformed or inconsistent.

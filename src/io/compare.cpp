@@ -356,7 +356,9 @@ void writeVariables(H5Writer& w, const CompareResult& r) {
     units.push_back(x.units);
   }
   w.setStringAttr("/variables/variable", "names", joinWords(names));
-  w.setStringAttr("/variables/variable", "units_list", joinWords(units));
+  std::string units_list;  // ", "-separated as in run files: units contain spaces ("N m", "rad s")
+  for (const auto& u : units) units_list += (units_list.empty() ? "" : ", ") + u;
+  w.setStringAttr("/variables/variable", "units_list", units_list);
   const std::string u = commonUnits(r);
   auto series = [&](const char* name, auto f, const std::string& units_, const char* long_name) {
     w.writeSeries("variables", name, "variable", column(v, f), units_, long_name);

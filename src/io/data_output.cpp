@@ -64,7 +64,7 @@ std::vector<Column> cascadeColumns(const std::vector<CascadeCoefficients>& set) 
 
 std::vector<Column> physicalColumns(const DataProgramResult& r) {
   using Get = std::function<double(const PhysicalPoint&)>;
-  struct Spec { const char* name; const char* units; const char* long_name; Get get; };
+  struct Spec { std::string name; const char* units; const char* long_name; Get get; };
   std::vector<Spec> specs = {
       {"F", "N", "total thrust", [](const PhysicalPoint& p) { return p.F; }},
       {"F_c", "N", "control-engine thrust", [](const PhysicalPoint& p) { return p.F_c; }},
@@ -92,6 +92,18 @@ std::vector<Column> physicalColumns(const DataProgramResult& r) {
     specs.push_back({slosh_names[i][2], "Hz", "slosh frequency", [i](const PhysicalPoint& p) { return p.omega_s(i) / (2 * M_PI); }});
     specs.push_back({slosh_names[i][3], "rad/s", "slosh frequency", [i](const PhysicalPoint& p) { return p.omega_s(i); }});
   }
+  // Aero integrals of dC_Nalpha/dx against the mode shapes (Section 2 definitions; i mode, k mode).
+  for (int i = 0; i < 3; ++i) {
+    const std::string n = std::to_string(i + 1);
+    specs.push_back({"C_Nbl_" + n, "1/(rad m)", "aero integral C_Nbl,i: int dC_Nalpha/dx Y_i' dx", [i](const PhysicalPoint& p) { return p.C_Nbl(i); }});
+    specs.push_back({"C_mbl_" + n, "1/rad", "aero integral C_mbl,i: int dC_Nalpha/dx (x - x_cg) Y_i' dx", [i](const PhysicalPoint& p) { return p.C_mbl(i); }});
+    specs.push_back({"C_Abl_" + n, "1/rad", "aero integral C_Abl,i: int dC_Nalpha/dx Y_i dx", [i](const PhysicalPoint& p) { return p.C_Abl(i); }});
+    for (int k = 0; k < 3; ++k) {
+      const std::string ik = n + std::to_string(k + 1);
+      specs.push_back({"C_bl_" + ik, "1/(rad m)", "aero integral C_bl,ik: int dC_Nalpha/dx Y_i Y_k' dx", [i, k](const PhysicalPoint& p) { return p.C_bl(i, k); }});
+      specs.push_back({"C_dbl_" + ik, "1/rad", "aero integral C_dbl,ik: int dC_Nalpha/dx Y_i Y_k dx", [i, k](const PhysicalPoint& p) { return p.C_dbl(i, k); }});
+    }
+  }
   std::vector<Column> cols;
   for (const Spec& s : specs) {
     Column c{s.name, s.units, s.long_name, {}};
@@ -117,6 +129,23 @@ std::vector<Column> diagnosticColumns(const DataProgramResult& r) {
     cols[5].values.push_back(d.cond_A_se_locked);
   }
   return cols;
+}
+
+// Mode shapes Y_i, Y_i' on the first node's station grid (the FE beam nodes), every node evaluated
+// there by its own cubic Hermite interpolant (exact for FE modes, which are cubic per element).
+void writeModes(H5Writer& w, const std::vector<double>& t, const std::vector<ModeShapeSet>& modes) {
+  if (modes.empty() || modes.front().x.empty()) return;
+  const std::vector<double>& x = modes.front().x;
+  w.writeScale("modes", "time", t, "s", "flight time");
+  w.writeScale("modes", "x", x, "m", "station (the bending model's grid at the first node)");
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> Y, Yp;
+    for (const ModeShapeSet& m : modes)
+      for (double s : x) Y.push_back(m.value(i, s)), Yp.push_back(m.slope(i, s));
+    const std::string n = std::to_string(i + 1);
+    w.write2D("modes", "Y_" + n, {"time", "x"}, Y, "1", "bending mode " + n + " shape (nose-normalised)");
+    w.write2D("modes", "Yp_" + n, {"time", "x"}, Yp, "1/m", "bending mode " + n + " slope dY/dx");
+  }
 }
 
 void writeGroup(H5Writer& w, const std::string& group, const std::vector<double>& t, const std::vector<Column>& cols) {
@@ -179,6 +208,7 @@ void writeDataProgramH5(const std::string& path, const DataProgramResult& r, con
   writeGroup(w, "cascade_locked", t, cascadeColumns(r.cascade_locked));
   writeGroup(w, "physical", t, physicalColumns(r));
   writeGroup(w, "diagnostics", t, diagnosticColumns(r));
+  writeModes(w, t, r.modes);
   w.commit();
 }
 

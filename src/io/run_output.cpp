@@ -50,6 +50,13 @@ std::string longName(const std::string& name) {
       {"r_i", "rate gyro signal"},
       {"gimbal_mode", "gimbal stop mode (0 free, 1 on the positive stop, -1 on the negative stop)"},
       {"beta_ddot_free", "free gimbal acceleration beta''_free"},
+      {"a0", "applied gain a0 (attitude, B.4)"},
+      {"a1", "applied gain a1 (attitude rate, B.4)"},
+      {"a2", "applied gain a2 (attitude integral, B.4)"},
+      {"K_N", "applied gain K_N (bending filter, B.4)"},
+      {"g2", "applied gain g2 (accelerometer, B.4)"},
+      {"g3", "applied gain g3 (drift, B.4)"},
+      {"g4", "applied gain g4 (drift rate, B.4)"},
   };
   if (auto it = known.find(name); it != known.end()) return it->second;
   const std::string dot = "_dot";

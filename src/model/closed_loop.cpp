@@ -312,22 +312,23 @@ std::vector<std::string> ClosedLoopVehicle::stateUnits() const {
 std::vector<std::string> ClosedLoopVehicle::outputNames() const {
   std::vector<std::string> n = stateNames();
   for (const char* s : {"alpha", "alpha_w", "beta_c", "beta_A", "q_alpha", "BM_x", "accel", "phi_i", "r_i",
-                        "gimbal_mode", "beta_ddot_free"})
+                        "gimbal_mode", "beta_ddot_free", "a0", "a1", "a2", "K_N", "g2", "g3", "g4"})
     n.push_back(s);
   return n;
 }
 
 std::vector<std::string> ClosedLoopVehicle::outputUnits() const {
   std::vector<std::string> u = stateUnits();
-  for (const char* s : {"rad", "rad", "rad", "rad", "Pa rad", "N m", "m/s^2", "rad", "rad/s", "1", "rad/s^2"})
+  for (const char* s : {"rad", "rad", "rad", "rad", "Pa rad", "N m", "m/s^2", "rad", "rad/s", "1", "rad/s^2",
+                        "1", "s", "1/s", "1", "rad s^2/m", "rad/m", "rad s/m"})
     u.push_back(s);
   return u;
 }
 
 Eigen::VectorXd Outputs::values() const {
-  Eigen::VectorXd v(y.size() + 11);
+  Eigen::VectorXd v(y.size() + 18);
   v << y, alpha, alpha_w, beta_c, beta_A, q_alpha, BM_x, accel, phi_i, r_i, static_cast<double>(gimbal_mode),
-      beta_dd_free;
+      beta_dd_free, gains.a0, gains.a1, gains.a2, gains.K_N, gains.g2, gains.g3, gains.g4;
   return v;
 }
 
@@ -465,6 +466,8 @@ Outputs ClosedLoopVehicle::outputs(double t, const double* y) {
   o.q_alpha = c_.q * s.alpha, o.BM_x = s.bm, o.accel = s.accel, o.phi_i = s.phi_i, o.r_i = s.r_i;
   o.gimbal_mode = stopSide(gimbal_);
   o.beta_dd_free = gimbal_ == GimbalMode::Free ? s.qdd(kBeta) : freeGimbalAcceleration(t, y, stopSide(gimbal_));
+  o.gains = gainsAt(t);
+  if (lay_.z_I < 0) o.gains.a2 = 0.0;  // no integrator state: the loop applies no a2 (as evaluate)
   return o;
 }
 

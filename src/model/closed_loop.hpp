@@ -131,6 +131,7 @@ struct Outputs {
   double alpha = 0, alpha_w = 0, beta_c = 0, beta_A = 0, q_alpha = 0, BM_x = 0, accel = 0;
   double phi_i = 0, r_i = 0, beta_dd_free = 0;
   int gimbal_mode = 0;
+  Gains gains{};  // the gains applied at t (B.4 schedule, as the right-hand side sees them)
   Eigen::VectorXd values() const;
 };
 

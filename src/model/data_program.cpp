@@ -277,7 +277,7 @@ void aeroIntegrals(const std::vector<double>& x, const std::vector<double>& dCNd
   }
 }
 
-PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t) {
+PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t, ModeShapeSet* modes_out) {
   PhysicalPoint p;
   p.t = t;
   p.F = v.F(t), p.F_c = v.F_c(t), p.D = v.D(t), p.m = v.m(t), p.I = v.I(t), p.x_cg = v.x_cg(t);
@@ -291,6 +291,7 @@ PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t) {
   const BeamModel model = beam ? beamModelAt(v, t) : BeamModel{};
   const ModeShapeSet modes = beam ? beamModes(v, model) : directModes(v.bending, t);
   fillModeValues(modes, p);
+  if (modes_out) *modes_out = modes;
 
   p.S_A = v.aero.S_A;
   std::vector<double> ax, ad;
@@ -330,8 +331,9 @@ DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant) {
   collectPlaceholders(v, r.placeholders);
   for (double t : v.nodes) {
     PhysicalPoint p;
+    ModeShapeSet modes;
     try {
-      p = evaluatePhysicalPoint(v, t);
+      p = evaluatePhysicalPoint(v, t, &modes);
     } catch (const std::invalid_argument& e) {
       throw std::domain_error(std::string(e.what()) + " at " + at(t));
     }
@@ -339,6 +341,7 @@ DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant) {
     CascadeCoefficients f = computeCascade(c, false), l = computeCascade(c, true);
     r.diagnostics.push_back(diagnose(c, variant, f, l));
     r.points.push_back(p);
+    r.modes.push_back(std::move(modes));
     r.coefficients.push_back(c);
     r.cascade_free.push_back(f);
     r.cascade_locked.push_back(l);

@@ -1,6 +1,7 @@
 #pragma once
 // The Launch Vehicle Data Program (seed Appendix C): from a vehicle description, every Section 2
 // coefficient and both Appendix B cascade sets (free gimbal, gimbal held) at each time node.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,28 +18,6 @@ struct NodeDiagnostics {
   double cond_A_se_free = 0, cond_A_se_locked = 0;
 };
 
-struct DataProgramResult {
-  Variant variant = Variant::Resolved;
-  std::vector<PhysicalPoint> points;
-  std::vector<Section2> coefficients;
-  std::vector<CascadeCoefficients> cascade_free, cascade_locked;
-  std::vector<NodeDiagnostics> diagnostics;
-  std::vector<std::string> placeholders;  // inputs graded E or R
-};
-
-// Evaluates the description at t (tables, slosh, modes, aero integrals, bending moment).
-PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t);
-
-// Runs the Data Program at every node. Throws std::domain_error naming the time and what failed
-// (singular slosh pivot, mass matrix not positive definite in the resolved variant ...).
-DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant);
-
-// Aero integrals of a normal-force distribution dC_Nalpha/dx (piecewise linear on x) against mode
-// shapes (exact Gauss quadrature for cubic Hermite shapes): fills C_Nbl, C_mbl, C_Abl, C_bl, C_dbl.
-struct ModeShapeSet;
-void aeroIntegrals(const std::vector<double>& x, const std::vector<double>& dCNdx, double x_cg,
-                   const ModeShapeSet& modes, PhysicalPoint& p);
-
 // Mode shapes on a station grid, cubic Hermite from values and slopes (exact for FE modes).
 struct ModeShapeSet {
   std::vector<double> x;
@@ -47,5 +26,28 @@ struct ModeShapeSet {
   double value(int i, double at) const;
   double slope(int i, double at) const;
 };
+
+struct DataProgramResult {
+  Variant variant = Variant::Resolved;
+  std::vector<PhysicalPoint> points;
+  std::vector<Section2> coefficients;
+  std::vector<CascadeCoefficients> cascade_free, cascade_locked;
+  std::vector<NodeDiagnostics> diagnostics;
+  std::vector<std::string> placeholders;  // inputs graded E or R
+  std::vector<ModeShapeSet> modes;        // the bending mode shapes at each node
+};
+
+// Evaluates the description at t (tables, slosh, modes, aero integrals, bending moment); the mode
+// shapes used go to *modes when given.
+PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t, ModeShapeSet* modes = nullptr);
+
+// Runs the Data Program at every node. Throws std::domain_error naming the time and what failed
+// (singular slosh pivot, mass matrix not positive definite in the resolved variant ...).
+DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant);
+
+// Aero integrals of a normal-force distribution dC_Nalpha/dx (piecewise linear on x) against mode
+// shapes (exact Gauss quadrature for cubic Hermite shapes): fills C_Nbl, C_mbl, C_Abl, C_bl, C_dbl.
+void aeroIntegrals(const std::vector<double>& x, const std::vector<double>& dCNdx, double x_cg,
+                   const ModeShapeSet& modes, PhysicalPoint& p);
 
 }  // namespace lvsim

@@ -1,0 +1,76 @@
+#include "cli/run_report.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "cli/verbosity.hpp"
+#include "model/format.hpp"
+
+namespace lvsim {
+
+void printStateList(std::ostream& os, const ClosedLoopVehicle& model) {
+  const auto states = model.stateNames(), state_units = model.stateUnits();
+  const auto outputs = model.outputNames(), output_units = model.outputUnits();
+  for (std::size_t i = 0; i < states.size(); ++i) os << "state  " << states[i] << "  " << state_units[i] << "\n";
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    if (std::find(states.begin(), states.end(), outputs[i]) == states.end())
+      os << "output  " << outputs[i] << "  " << output_units[i] << "\n";
+}
+
+std::string placeholderWarning(const RunSetup& s) {
+  if (s.placeholders.empty()) return "";
+  const auto vehicle = std::count_if(s.placeholders.begin(), s.placeholders.end(),
+                                     [](const std::string& p) { return p.rfind("vehicle ", 0) == 0; });
+  const auto other = static_cast<std::ptrdiff_t>(s.placeholders.size()) - vehicle;
+  std::string w = "WARNING: placeholder inputs (not criteria data): " + std::to_string(vehicle) + " of the vehicle";
+  if (other > 0) w += ", the wind profile";
+  return w + "; listed in the run file's `placeholders` attribute (-v prints them)";
+}
+
+void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>& config, ProvenanceAttrs& prov) {
+  config["wind.t_ref_resolved"] = formatNumber(s.wind_t_ref, 17);
+  config["wind.h_ref_resolved"] = formatNumber(s.wind_h_ref, 17);
+  std::string lines;
+  for (const std::string& p : s.placeholders) lines += (lines.empty() ? "" : "\n") + p;
+  prov["placeholders"] = lines;
+}
+
+ProgressObserver::ProgressObserver(Observer& inner, double t_final, double after)
+    : inner_(inner),
+      t_final_(t_final),
+      after_(after),
+      tty_(isatty(STDERR_FILENO) == 1),
+      enabled_(verbosity() == Verbosity::verbose || (verbosity() == Verbosity::normal && tty_)),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+ProgressObserver::~ProgressObserver() {
+  if (printed_ && tty_) std::cerr << "\n";
+}
+
+void ProgressObserver::sample(double t, const Eigen::VectorXd& y, int mode, bool is_event_sample) {
+  inner_.sample(t, y, mode, is_event_sample);
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(now - start_).count();
+  if (wall < after_ || std::chrono::duration<double>(now - last_).count() < 1.0) return;
+  last_ = now;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "lvsim run: t = %.6g / %.6g s, wall %.1f s", t, t_final_, wall);
+  // On a terminal the line is rewritten in place; in a log (-v) each report is a line.
+  std::cerr << (tty_ ? "\r" : "") << buf << (tty_ ? "" : "\n") << std::flush;
+  printed_ = true;
+}
+
+RkgSampleFn ProgressObserver::rkgSampleFn() {
+  return [this](double t, const Eigen::VectorXd& y, int mode, bool is_event) { sample(t, y, mode, is_event); };
+}
+
+RkgEventFn ProgressObserver::rkgEventFn() {
+  return [this](const EventRecord& e) { event(e); };
+}
+
+}  // namespace lvsim

@@ -1,0 +1,48 @@
+#pragma once
+// What `lvsim run` tells the user besides the run file: the state and output list
+// (--list-states), the placeholder warning, the progress line, and the resolved values it adds
+// to the file (trigger, placeholders). Kept out of cmd_run.cpp so that the run wiring stays short.
+#include <chrono>
+#include <iosfwd>
+#include <map>
+#include <string>
+
+#include "cli/run_setup.hpp"
+#include "io/data_output.hpp"
+#include "solvers/hybrid_driver.hpp"
+#include "solvers/rkg.hpp"
+
+namespace lvsim {
+
+// One line per state, then per output: "state  beta  rad", "output  alpha  rad" (outputs that
+// are states are listed once, as states).
+void printStateList(std::ostream& os, const ClosedLoopVehicle& model);
+
+// "" if no input is marked placeholder; else one line (no newline) naming how many and where.
+std::string placeholderWarning(const RunSetup& s);
+
+// The resolved wind trigger (wind.t_ref_resolved [s], wind.h_ref_resolved [m]; "nan" where the
+// case has none) into /config, the placeholder list into the root attribute `placeholders`.
+void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>& config, ProvenanceAttrs& prov);
+
+// A progress line "lvsim run: t = 12.3 / 160 s, wall 4.2 s" on stderr, rewritten in place at most
+// once a second once the run has taken `after` wall seconds; printed when stderr is a terminal
+// (or always with -v), never with -q. Forwards everything to the observer it wraps.
+class ProgressObserver : public Observer {
+ public:
+  ProgressObserver(Observer& inner, double t_final, double after = 3.0);
+  ~ProgressObserver() override;  // ends the progress line if one was printed
+  void sample(double t, const Eigen::VectorXd& y, int mode, bool is_event_sample) override;
+  void step(const StepInfo& s) override { inner_.step(s); }
+  void event(const EventRecord& e) override { inner_.event(e); }
+  RkgSampleFn rkgSampleFn();
+  RkgEventFn rkgEventFn();
+
+ private:
+  Observer& inner_;
+  double t_final_, after_;
+  bool tty_, enabled_, printed_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace lvsim
