@@ -97,3 +97,16 @@ if(LVSIM_BENCH)
     target_compile_definitions(${name} PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
 endif()
+
+# The Python reader package (docs/python.md): importable from the build tree with
+# PYTHONPATH=<build>/python (a link to the source), installed into Debian's dist-packages layout.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/python/lvsim ${CMAKE_BINARY_DIR}/python/lvsim SYMBOLIC)
+find_package(Python3 QUIET COMPONENTS Interpreter)
+if(Python3_FOUND)
+  set(LVSIM_PYTHON_DEFAULT lib/python3.${Python3_VERSION_MINOR}/dist-packages)
+else()
+  set(LVSIM_PYTHON_DEFAULT lib/python3/dist-packages)
+endif()
+set(LVSIM_PYTHON_DIR ${LVSIM_PYTHON_DEFAULT} CACHE PATH "install directory of the lvsim Python package, relative to the prefix")
+install(DIRECTORY python/lvsim DESTINATION ${LVSIM_PYTHON_DIR} PATTERN __pycache__ EXCLUDE)

@@ -35,8 +35,8 @@ for ax, g in zip(axes, GAINS):
     ax.set_ylabel(f"{g}\n[{ds[g].attrs['units']}]", fontsize=8)
     ax.grid(alpha=0.3)
 axes[-1].set_xlabel("flight time [s]")
-cfg = lvsim.config(args.run)
-fig.suptitle(f"applied gains (B.4, form {cfg.get('control.gains.form', '?')}): {pathlib.Path(args.run).name}")
+case = pathlib.Path(lvsim.config(args.run)["case.file"]).name
+fig.suptitle(f"applied gains (B.4 schedule), run of {case}")
 fig.tight_layout()
 fig.savefig(args.output, dpi=110)
 print("figure:", args.output)

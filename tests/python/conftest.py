@@ -52,6 +52,7 @@ atol = 1e-10
 
 [output]
 dt_out = 0.01
+{output}
 """
 
 
@@ -70,7 +71,7 @@ class Lvsim:
             raise AssertionError(f"lvsim {' '.join(map(str, args))}: exit {r.returncode}\n{r.stderr}")
         return r
 
-    def case(self, name, extra="", t_final=2.0, files=()):
+    def case(self, name, extra="", t_final=2.0, files=(), output=""):
         """A case file in its own directory with the vehicle and `files` copied beside it."""
         d = self.work / name
         d.mkdir()
@@ -78,7 +79,7 @@ class Lvsim:
         for f in files:
             shutil.copy(f, d)
         p = d / "case.toml"
-        p.write_text(CASE.format(t_final=t_final, extra=extra))
+        p.write_text(CASE.format(t_final=t_final, extra=extra, output=output))
         return p
 
 
@@ -92,7 +93,9 @@ def run_lvsim(tmp_path_factory, pytestconfig):
 
 @pytest.fixture(scope="session")
 def cvode_run(run_lvsim):
-    case = run_lvsim.case("cvode", "[wind]\nkind = \"none\"\n\n[initial]\nphi = 0.001")
+    """CVODE with every optional group: internal steps sampled, Jacobian eigenvalues."""
+    case = run_lvsim.case("cvode", "[wind]\nkind = \"none\"\n\n[initial]\nphi = 0.001",
+                          output="sample_steps = true\neigen_dt = 0.5")
     out = run_lvsim.work / "cvode.h5"
     run_lvsim("run", case, "-o", out, "-q")
     return out
@@ -134,6 +137,14 @@ def coefficients(run_lvsim):
 def compare_file(run_lvsim, rkg_run, cvode_run):
     out = run_lvsim.work / "compare.h5"
     run_lvsim("compare", rkg_run, cvode_run, "--h5", out, "-q")
+    return out
+
+
+@pytest.fixture(scope="session")
+def measured_wind_file(run_lvsim):
+    out = run_lvsim.work / "wind_measured.h5"
+    run_lvsim("wind", "--profile", SRC / "configs" / "wind" / "example_measured_synthetic.csv", "--azimuth", "72",
+              "--vehicle", DATA / "vehicle_small.toml", "--h5", out, "-q")
     return out
 
 

@@ -37,7 +37,7 @@ def _write_case(root, name):
         (root / "aero" / "aero.csv").write_text(AERO_CSV)
     case = root / "case.toml"
     from conftest import CASE
-    case.write_text(CASE.format(t_final=1.0, extra=extra))
+    case.write_text(CASE.format(t_final=1.0, extra=extra, output=""))
     return case, ["case.toml", "vehicle_small.toml", *files] + (["aero/aero.csv"] if "aero" in extra else [])
 
 
