@@ -1,7 +1,8 @@
 """Run files (`lvsim run CASE.toml -o run.h5`): trajectory, events, configuration, solver
-statistics and the stored inputs. Layout: docs/hdf5-schema.md, "Run-file schema"."""
+statistics and the stored inputs. Layout: docs/hdf5-schema.md, "Run file"."""
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import os
@@ -19,27 +20,12 @@ register_kind("run", lambda f: "trajectory" in f and "integrator" in f.attrs)
 _SIDES = {0: "free", 1: "stuck_pos", -1: "stuck_neg"}
 
 
+@contextlib.contextmanager
 def _open_run_file(path):
-    """The context manager of a run file (an LvsimFileError for any other file)."""
-    return _RunFile(path)
-
-
-class _RunFile:
-    def __init__(self, path):
-        self.path = os.fspath(path)
-        self._cm = open_h5(self.path)
-
-    def __enter__(self):
-        self.f = self._cm.__enter__()
-        try:
-            require_kind(self.f, self.path, "run")
-        except BaseException:
-            self._cm.__exit__(None, None, None)
-            raise
-        return self.f
-
-    def __exit__(self, *exc):
-        return self._cm.__exit__(*exc)
+    """The open run file (an LvsimFileError for a file of any other kind)."""
+    with open_h5(path) as f:
+        require_kind(f, path, "run")
+        yield f
 
 
 def _state_names(f, path):

@@ -5,8 +5,8 @@
 
 #include "cli/provenance.hpp"
 #include "cli/run_report.hpp"
-#include "cli/verbosity.hpp"
 #include "cli/run_setup.hpp"
+#include "cli/verbosity.hpp"
 #include "io/errors.hpp"
 #include "io/run_output.hpp"
 
@@ -107,10 +107,7 @@ int runCase(const RunArgs& a, int argc, char** argv) {
       printStateList(std::cout, *s.model);
       return 0;
     }
-    const std::string warning = placeholderWarning(s);
-    if (!warning.empty() && verbosity() != Verbosity::quiet) std::cerr << "lvsim run: " << warning << "\n";
-    if (verbosity() == Verbosity::verbose)
-      for (const std::string& p : s.placeholders) std::cerr << "lvsim run:   placeholder: " << p << "\n";
+    warnPlaceholders(std::cerr, s);
     RunRecorder rec = makeRecorder(*s.model, c.eigen_dt);
     SolverStats stats;
     RunStatusInfo st;

@@ -20,14 +20,15 @@ void printStateList(std::ostream& os, const ClosedLoopVehicle& model) {
       os << "output  " << outputs[i] << "  " << output_units[i] << "\n";
 }
 
-std::string placeholderWarning(const RunSetup& s) {
-  if (s.placeholders.empty()) return "";
+void warnPlaceholders(std::ostream& os, const RunSetup& s) {
+  if (s.placeholders.empty() || verbosity() == Verbosity::quiet) return;
   const auto vehicle = std::count_if(s.placeholders.begin(), s.placeholders.end(),
                                      [](const std::string& p) { return p.rfind("vehicle ", 0) == 0; });
-  const auto other = static_cast<std::ptrdiff_t>(s.placeholders.size()) - vehicle;
-  std::string w = "WARNING: placeholder inputs (not criteria data): " + std::to_string(vehicle) + " of the vehicle";
-  if (other > 0) w += ", the wind profile";
-  return w + "; listed in the run file's `placeholders` attribute (-v prints them)";
+  const bool wind = static_cast<std::size_t>(vehicle) < s.placeholders.size();
+  os << "lvsim run: WARNING: placeholder inputs (not criteria data): " << vehicle << " of the vehicle"
+     << (wind ? ", the wind profile" : "") << "; listed in the run file's `placeholders` attribute (-v prints them)\n";
+  if (verbosity() == Verbosity::verbose)
+    for (const std::string& p : s.placeholders) os << "lvsim run:   placeholder: " << p << "\n";
 }
 
 void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>& config, ProvenanceAttrs& prov) {

@@ -18,8 +18,9 @@ namespace lvsim {
 // are states are listed once, as states).
 void printStateList(std::ostream& os, const ClosedLoopVehicle& model);
 
-// "" if no input is marked placeholder; else one line (no newline) naming how many and where.
-std::string placeholderWarning(const RunSetup& s);
+// If any input is marked placeholder: one warning line naming how many and where (not with -q),
+// and with -v one line per placeholder input.
+void warnPlaceholders(std::ostream& os, const RunSetup& s);
 
 // The resolved wind trigger (wind.t_ref_resolved [s], wind.h_ref_resolved [m]; "nan" where the
 // case has none) into /config, the placeholder list into the root attribute `placeholders`.
