@@ -62,8 +62,8 @@ def open_h5(path):
 
 
 def _short(e):
-    s = str(e).splitlines()[0] if str(e) else type(e).__name__
-    return s.split("(")[0].strip().rstrip(",") or s
+    """The first line of h5py's message ("Unable to open file (truncated file: eof = ...)")."""
+    return str(e).splitlines()[0] if str(e) else type(e).__name__
 
 
 def require_kind(f: h5py.File, path, want: str):

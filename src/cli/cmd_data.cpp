@@ -26,7 +26,9 @@ int runData(const DataArgs& a, int argc, char** argv) {
     } catch (const std::domain_error& e) {
       throw InputError(a.vehicle, "", 0, e.what());
     }
-    const ProvenanceAttrs prov = makeProvenance(argc, argv, {a.vehicle});
+    std::vector<std::string> inputs = {a.vehicle};
+    for (const std::string& f : vehicleTableFiles(a.vehicle)) inputs.push_back(f);
+    const ProvenanceAttrs prov = makeProvenance(argc, argv, inputs);
     writeDataProgramH5(a.output, r, prov);
     if (!a.listing.empty()) writeDataProgramListing(a.listing, r, prov);
     if (verbosity() == Verbosity::verbose)

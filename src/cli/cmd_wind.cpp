@@ -150,6 +150,8 @@ void addWindCommand(CLI::App& app, int argc, char** argv) {
       std::vector<std::string> inputs;
       for (const std::string& f : {o->profile, o->vehicle, o->trajectory})
         if (!f.empty()) inputs.push_back(f);
+      if (!o->vehicle.empty())
+        for (const std::string& f : vehicleTableFiles(o->vehicle)) inputs.push_back(f);
       runWind(*o, makeProvenance(argc, argv, inputs));
     } catch (const std::exception& e) {
       std::cerr << "lvsim wind: error: " << e.what() << '\n';

@@ -4,6 +4,7 @@
 #include <sundials/sundials_config.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "io/toml_section.hpp"
 #include "lvsim/version.hpp"
 
 namespace lvsim {
@@ -53,7 +55,28 @@ fs::path commonDirectory(const std::vector<std::string>& files) {
   return common;
 }
 
+void collectFileKeys(const toml::node& n, const fs::path& dir, std::vector<std::string>& out) {
+  if (const toml::table* t = n.as_table()) {
+    for (const auto& [k, v] : *t) {
+      if (k.str() == "file" && v.is_string()) {
+        const std::string f = (dir / *v.value<std::string>()).string();
+        if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+      } else {
+        collectFileKeys(v, dir, out);
+      }
+    }
+  } else if (const toml::array* a = n.as_array()) {
+    for (const toml::node& v : *a) collectFileKeys(v, dir, out);
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> vehicleTableFiles(const std::string& vehicle_toml) {
+  std::vector<std::string> out;
+  collectFileKeys(parseTomlFile(vehicle_toml), fs::path(vehicle_toml).parent_path(), out);
+  return out;
+}
 
 std::string sha256Hex(const std::string& data) {
   static constexpr std::array<std::uint32_t, 64> k = {

@@ -13,6 +13,10 @@ namespace lvsim {
 // input_text (its full text) and input_sha256 (of that text).
 ProvenanceAttrs makeProvenance(int argc, char** argv, const std::vector<std::string>& input_files);
 
+// The CSV files a vehicle description reads (every `file = "..."` of its tables, resolved against
+// its directory as the reader does), in order of appearance, each once.
+std::vector<std::string> vehicleTableFiles(const std::string& vehicle_toml);
+
 // SHA-256 (FIPS 180-4) of `data` as 64 lowercase hex digits.
 std::string sha256Hex(const std::string& data);
 

@@ -1,5 +1,6 @@
 #include "cli/run_setup.hpp"
 
+#include "cli/provenance.hpp"
 #include "io/errors.hpp"
 #include "io/vehicle_toml.hpp"
 
@@ -42,9 +43,10 @@ RunSetup buildRun(const RunCase& c) {
   s.run_case = c;
   const std::string& vehicle_file = c.vehicle;  // readRunCase resolved it against the case file
   s.input_files = {c.file, vehicle_file};
+  const VehicleDescription v = readVehicleToml(vehicle_file);
+  for (const std::string& f : vehicleTableFiles(vehicle_file)) s.input_files.push_back(f);
   if (c.wind.kind != "none") s.input_files.push_back(c.wind.profile_file);
   if (!c.aero_table.empty()) s.input_files.push_back(c.aero_table);
-  const VehicleDescription v = readVehicleToml(vehicle_file);
   try {
     s.data = runDataProgram(v, c.variant);
   } catch (const std::domain_error& e) {

@@ -1,5 +1,6 @@
-"""A run file alone reruns the run: every input it read is stored (text and SHA-256), extracted
-into an empty directory, run again with the originals deleted, bitwise-identical results."""
+"""A run file alone reruns the run: every input it read (case, vehicle, the vehicle's table CSV,
+wind profile TOML or measured CSV, aero table CSV) is stored with its SHA-256, extracted into an
+empty directory, run again with the originals deleted: bitwise-identical results."""
 import hashlib
 import shutil
 
@@ -25,10 +26,19 @@ CASES = {
 }
 
 
+# The thrust table of the test vehicle as a CSV next to it (a vehicle table read from a file).
+THRUST_INLINE = 'F = { units = "MN", t = [0, 100], value = [34.0, 40.0], '
+THRUST_CSV = 'F = { units = "MN", file = "tables/thrust.csv", time_column = "t", column = "F", '
+
+
 def _write_case(root, name):
     extra, files = CASES[name]
     root.mkdir()
-    shutil.copy(DATA / "vehicle_small.toml", root)
+    vehicle = (DATA / "vehicle_small.toml").read_text()
+    assert THRUST_INLINE in vehicle
+    (root / "vehicle_small.toml").write_text(vehicle.replace(THRUST_INLINE, THRUST_CSV))
+    (root / "tables").mkdir()
+    (root / "tables" / "thrust.csv").write_text("# thrust of the test vehicle\nt,F\n0,34.0\n100,40.0\n")
     for rel, src in files.items():
         (root / rel).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(src, root / rel)
@@ -38,7 +48,8 @@ def _write_case(root, name):
     case = root / "case.toml"
     from conftest import CASE
     case.write_text(CASE.format(t_final=1.0, extra=extra, output=""))
-    return case, ["case.toml", "vehicle_small.toml", *files] + (["aero/aero.csv"] if "aero" in extra else [])
+    return case, ["case.toml", "vehicle_small.toml", "tables/thrust.csv", *files] + (
+        ["aero/aero.csv"] if "aero" in extra else [])
 
 
 def _datasets(path):
