@@ -9,6 +9,7 @@
 #include "cli/cmd_wind.hpp"
 #include "io/errors.hpp"
 #include "io/output_file.hpp"
+#include "cli/verbosity.hpp"
 #include "lvsim/version.hpp"
 
 namespace lvsim {
@@ -22,6 +23,7 @@ int runCli(int argc, char** argv) {
   addRunCommand(app, argc, argv);
   addCompareCommand(app, argc, argv);
   addWindCommand(app, argc, argv);
+  addVerbosityFlags(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/provenance.hpp"
+#include "cli/verbosity.hpp"
 #include "io/errors.hpp"
 #include "io/vehicle_toml.hpp"
 
@@ -26,11 +27,16 @@ int runData(const DataArgs& a, int argc, char** argv) {
     } catch (const std::domain_error& e) {
       throw InputError(a.vehicle, "", 0, e.what());
     }
-    const ProvenanceAttrs prov = makeProvenance(argc, argv, {a.vehicle});
+    std::vector<std::string> inputs = {a.vehicle};
+    for (const std::string& f : vehicleTableFiles(a.vehicle)) inputs.push_back(f);
+    const ProvenanceAttrs prov = makeProvenance(argc, argv, inputs);
     writeDataProgramH5(a.output, r, prov);
     if (!a.listing.empty()) writeDataProgramListing(a.listing, r, prov);
-    std::cout << "lvsim data: " << r.points.size() << " time nodes, " << r.placeholders.size()
-              << " placeholder inputs -> " << a.output << "\n";
+    if (verbosity() == Verbosity::verbose)
+      for (const std::string& p : r.placeholders) std::cerr << "lvsim data:   placeholder: " << p << "\n";
+    if (verbosity() != Verbosity::quiet)
+      std::cout << "lvsim data: " << r.points.size() << " time nodes, " << r.placeholders.size()
+                << " placeholder inputs -> " << a.output << "\n";
     return 0;
   } catch (const std::exception& e) {  // InputError 2, OutputError 4 (errors.hpp)
     std::cerr << "lvsim data: " << e.what() << "\n";

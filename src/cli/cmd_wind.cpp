@@ -10,6 +10,7 @@
 #include "io/errors.hpp"
 #include "io/input_limits.hpp"
 #include "io/output_file.hpp"
+#include "cli/verbosity.hpp"
 #include "io/h5file.hpp"
 #include "io/vehicle_toml.hpp"
 #include "io/wind_io.hpp"
@@ -100,7 +101,7 @@ void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
   if (!o.trajectory.empty()) traj = readTrajectoryCsv(o.trajectory, interp);
   if (!o.vehicle.empty()) traj = vehicleTrajectory(o.vehicle, interp);
   const WindSetup s = buildWindSetup(c, traj ? &*traj : nullptr);
-  if (s.placeholder)
+  if (s.placeholder && verbosity() != Verbosity::quiet)
     std::cerr << "lvsim wind: WARNING: " << c.profile_file << " is flagged placeholder (not criteria data)\n";
 
   const std::string what = !o.what.empty() ? o.what : traj ? "alpha" : "profile";
@@ -157,6 +158,8 @@ void addWindCommand(CLI::App& app, int argc, char** argv) {
       std::vector<std::string> inputs;
       for (const std::string& f : {o->profile, o->vehicle, o->trajectory})
         if (!f.empty()) inputs.push_back(f);
+      if (!o->vehicle.empty())
+        for (const std::string& f : vehicleTableFiles(o->vehicle)) inputs.push_back(f);
       runWind(*o, makeProvenance(argc, argv, inputs));
     } catch (const std::exception& e) {
       std::cerr << "lvsim wind: " << e.what() << '\n';
