@@ -165,6 +165,8 @@ class ClosedLoopVehicle : public HybridOde {
   void setMode(int mode) override;
   GimbalMode gimbalMode() const { return gimbal_; }
   bool aeroTableActive() const { return aero_table_active_; }
+  const StopConfig& stopConfig() const { return stop_; }
+  const AeroConfig& aeroConfig() const { return aero_; }
 
   std::vector<double> breakpoints(double t0, double t1) const override;
   std::vector<std::string> stateNames() const override;
