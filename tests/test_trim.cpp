@@ -86,6 +86,9 @@ TEST(Trim, DriftTrimEqualsTheDirectLinearSolve) {
   TrimSpec spec;  // Drift, Y = Y' = 0
   const TrimResult r = trimAt(m, 0.0, spec);
   EXPECT_EQ(r.kinsol.flag_name, "KIN_SUCCESS");
+  // The loop is affine in y: one Newton step lands within the rounding of KINSOL's unequilibrated
+  // dense LU, a second one refines it below fnormtol.
+  EXPECT_LE(r.kinsol.iterations, 2);
   EXPECT_EQ(r.mode, 0);
   m.setMode(0);
   const Eigen::VectorXd y_lin = linearTrimState(m, 0.0, spec);

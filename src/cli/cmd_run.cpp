@@ -7,13 +7,14 @@
 #include "cli/run_setup.hpp"
 #include "io/errors.hpp"
 #include "io/run_output.hpp"
+#include "sim/trim.hpp"
 
 namespace lvsim {
 
 namespace {
 
 struct RunArgs {
-  std::string case_file, output, solver, method, breakpoints;
+  std::string case_file, output, solver, method, breakpoints, init = "case";
   double dt = 0, rtol = 0;
 };
 
@@ -99,6 +100,7 @@ int runCase(const RunArgs& a, int argc, char** argv) {
     RunCase c = readRunCase(a.case_file);
     applyOverrides(a, c);
     RunSetup s = buildRun(c);
+    if (a.init != "case") s.y0 = trimInitialState(*s.model, c.t0, a.init);  // docs/trim.md
     RunRecorder rec = makeRecorder(*s.model, c.eigen_dt);
     SolverStats stats;
     RunStatusInfo st = c.solver == SolverKind::Cvode ? runCvode(s, rec, stats) : runFixedStep(s, rec, stats);
@@ -137,6 +139,8 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   sub->add_option("--rtol", args->rtol, "CVODE relative tolerance")->check(CLI::PositiveNumber);
   sub->add_option("--breakpoints", args->breakpoints, "CVODE breakpoint policy")
       ->check(CLI::IsMember({"ignore", "stop", "reinit"}));
+  sub->add_option("--init", args->init, "initial state: the case's [initial], the full trim or the drift trim at t0")
+      ->check(CLI::IsMember({"case", "trim", "trim-drift"}));
   sub->callback([args, argc, argv]() {
     const int rc = runCase(*args, argc, argv);
     if (rc != 0) throw CLI::RuntimeError(rc);

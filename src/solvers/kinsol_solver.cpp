@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -144,6 +145,11 @@ KinsolResult KinsolSolver::solve(const Eigen::VectorXd& u0, const Eigen::VectorX
   d.sys.residual(u0, F0);
   r.fnorm_initial = scaledMax(F0, fscale);
 
+  // KINSOL's default step bound 1000 ||uscale u0||_2 (at least 1) caps every step from u0 = 0 at
+  // scaled length 1; with unknowns scaled to their expected size a full Newton step has length
+  // ~sqrt(n), so the bound counts the scale-free size too.
+  const double mx = 1000 * std::max(uscale.cwiseProduct(u0).norm(), std::sqrt(static_cast<double>(d.n)));
+  check(KINSetMaxNewtonStep(d.mem, mx), "KINSetMaxNewtonStep");
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.u), d.n) = u0;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.us), d.n) = uscale;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.fs), d.n) = fscale;
