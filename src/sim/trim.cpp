@@ -174,7 +174,8 @@ TrimError::TrimError(std::string reason, std::string flag, double t, std::string
 
 Eigen::VectorXd linearTrimState(ClosedLoopVehicle& model, double t, const TrimSpec& spec) {
   TrimEquations eq = equationsFor(model, t, spec, model.stopConfig().beta_max);
-  return eq.state(directSolve(eq, spec, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(eq.idx.size()))));
+  const Eigen::VectorXd u1 = directSolve(eq, spec, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(eq.idx.size())));
+  return eq.state(directSolve(eq, spec, u1));  // one step of iterative refinement
 }
 
 TrimResult trimAt(ClosedLoopVehicle& model, double t, const TrimSpec& spec) {

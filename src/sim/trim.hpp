@@ -65,8 +65,9 @@ class TrimError : public std::runtime_error {
 // The trim at t. Leaves the model in the trim's mode (so a run can start from it). Throws TrimError.
 TrimResult trimAt(ClosedLoopVehicle& model, double t, const TrimSpec& spec);
 
-// The direct solve of the same equations in the model's current mode, linearized at the given
-// unknowns' zero (exact for linear aero: the loop is affine in y): the check of trimAt. Throws
+// The direct solve of the same equations in the model's current mode (equilibrated full-pivot LU and
+// one step of iterative refinement, from the unknowns at zero; exact for linear aero, where the loop
+// is affine in y): the check of trimAt. Throws
 // TrimError("singular") if the equations have no isolated solution.
 Eigen::VectorXd linearTrimState(ClosedLoopVehicle& model, double t, const TrimSpec& spec);
 
