@@ -1,0 +1,39 @@
+#pragma once
+// Frequency-domain analysis of a frozen single-loop system (pure Eigen; no SUNDIALS, no HDF5): the
+// loop transfer L(jw) = C (jw I - A)^-1 B + D of a state-space model broken at one signal, by a
+// complex LU solve at each frequency (never an explicit inverse), a frequency grid dense near the
+// modal frequencies, and the gain and phase margins at every crossing, located exactly (bisection
+// on L itself, not on the grid). Convention: negative feedback, the closed loop is stable-equivalent
+// to 1 + L(s) = 0; a phase crossover is arg L = -180 deg (L real negative), a gain crossover |L| = 1.
+#include <Eigen/Dense>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "model/filters.hpp"  // StateSpace (SISO: A, B, C, D)
+
+namespace lvsim {
+
+// Throws std::invalid_argument on inconsistent sizes; std::domain_error if jw is an eigenvalue of A.
+std::complex<double> loopResponse(const StateSpace& s, double w);
+
+// Log grid from w_min to w_max (rad/s) with `per_decade` points per decade, plus `dense` points
+// spread over [w (1 - rel), w (1 + rel)] around each modal frequency inside the range; sorted,
+// unique. Throws std::invalid_argument on an empty range (w_min <= 0, w_max <= w_min, per_decade < 1).
+std::vector<double> frequencyGrid(double w_min, double w_max, int per_decade, const std::vector<double>& modal_w,
+                                  double rel = 0.05, int dense = 41);
+
+enum class CrossingKind { Gain, Phase };
+
+struct Crossing {
+  CrossingKind kind = CrossingKind::Gain;
+  double w = 0;          // rad/s (0: the static phase crossover, L(0) real negative)
+  double margin = 0;     // Gain crossing: phase margin 180 + arg L in deg, in (-180, 180];
+                         // Phase crossing: gain margin -20 log10 |L| in dB
+};
+
+// Every crossing between consecutive grid frequencies (and at w = 0 if the grid starts there and A
+// is nonsingular), in increasing w. Throws std::invalid_argument on a grid with < 2 points.
+std::vector<Crossing> stabilityMargins(const StateSpace& s, const std::vector<double>& grid);
+
+}  // namespace lvsim
