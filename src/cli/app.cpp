@@ -6,6 +6,7 @@
 #include "cli/cmd_compare.hpp"
 #include "cli/cmd_data.hpp"
 #include "cli/cmd_run.hpp"
+#include "cli/cmd_trim.hpp"
 #include "cli/cmd_wind.hpp"
 #include "io/errors.hpp"
 #include "io/output_file.hpp"
@@ -24,6 +25,7 @@ int runCli(int argc, char** argv) {
   addCompareCommand(app, argc, argv);
   addWindCommand(app, argc, argv);
   addVerbosityFlags(app);
+  addTrimCommand(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
