@@ -54,11 +54,16 @@ target_link_libraries(lvsim_solvers PUBLIC lvsim_model
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
 
+# Simulation layer: problem, integrator choice, observer, solution (no file formats).
+file(GLOB LVSIM_SIM_SRC CONFIGURE_DEPENDS src/sim/*.cpp)
+add_library(lvsim_sim STATIC ${LVSIM_SIM_SRC})
+target_link_libraries(lvsim_sim PUBLIC lvsim_solvers)
+
 # IO: TOML input, CSV, HDF5 output, text listings.
 file(GLOB LVSIM_IO_SRC CONFIGURE_DEPENDS src/io/*.cpp)
 add_library(lvsim_io STATIC ${LVSIM_IO_SRC})
 target_include_directories(lvsim_io PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(lvsim_io PUBLIC lvsim_model tomlplusplus::tomlplusplus
+target_link_libraries(lvsim_io PUBLIC lvsim_sim tomlplusplus::tomlplusplus
   ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 
 # The command-line program wires them.
@@ -66,6 +71,11 @@ file(GLOB LVSIM_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
 add_library(lvsim_cli STATIC ${LVSIM_CLI_SRC})
 target_link_libraries(lvsim_cli PUBLIC lvsim_solvers lvsim_io CLI11::CLI11)
 add_dependencies(lvsim_cli lvsim_version)
+# The study runs (src/sim/study_run.cpp) call buildRun and the run recorder until the simulation
+# layer absorbs them: a temporary cycle of static libraries (CMake repeats them on the link line).
+target_link_libraries(lvsim_sim PUBLIC lvsim_cli)
+# `lvsim study` runs validation/study_report.py from the source tree for its figures and report.
+target_compile_definitions(lvsim_cli PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(lvsim src/main.cpp)
 target_link_libraries(lvsim PRIVATE lvsim_cli)
 

@@ -6,6 +6,7 @@
 #include "cli/cmd_compare.hpp"
 #include "cli/cmd_data.hpp"
 #include "cli/cmd_run.hpp"
+#include "cli/cmd_study.hpp"
 #include "cli/cmd_wind.hpp"
 #include "lvsim/version.hpp"
 
@@ -19,6 +20,7 @@ int runCli(int argc, char** argv) {
   addRunCommand(app, argc, argv);
   addCompareCommand(app, argc, argv);
   addWindCommand(app, argc, argv);
+  addStudyCommand(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -35,17 +35,22 @@ Table1D windAngle(const RunCase& c, const DataProgramResult& r, std::string& des
 
 }  // namespace
 
-RunSetup buildRun(const RunCase& c) {
+DataProgramResult runCaseDataProgram(const RunCase& c) {
+  const VehicleDescription v = readVehicleToml(c.vehicle);  // readRunCase resolved it against the case file
+  try {
+    return runDataProgram(v, c.variant);
+  } catch (const std::domain_error& e) {
+    throw InputError(c.vehicle, "", 0, e.what());
+  }
+}
+
+RunSetup buildRun(const RunCase& c) { return buildRun(c, runCaseDataProgram(c)); }
+
+RunSetup buildRun(const RunCase& c, const DataProgramResult& data) {
   RunSetup s;
   s.run_case = c;
-  const std::string& vehicle_file = c.vehicle;  // readRunCase resolved it against the case file
-  s.input_files = {c.file, vehicle_file};
-  const VehicleDescription v = readVehicleToml(vehicle_file);
-  try {
-    s.data = runDataProgram(v, c.variant);
-  } catch (const std::domain_error& e) {
-    throw InputError(vehicle_file, "", 0, e.what());
-  }
+  s.input_files = {c.file, c.vehicle};
+  s.data = data;
   std::vector<double> times;
   for (const Section2& sc : s.data.coefficients) times.push_back(sc.t);
   CoefficientTable table(times, s.data.coefficients, c.interp);

@@ -19,5 +19,9 @@ struct RunSetup {
 
 // Throws InputError naming the case or vehicle file on anything malformed or inconsistent.
 RunSetup buildRun(const RunCase& c);
+// The same from the case's Data Program computed beforehand (by runCaseDataProgram, with the same
+// vehicle and variant): a study computes it once and shares it across its runs.
+RunSetup buildRun(const RunCase& c, const DataProgramResult& data);
+DataProgramResult runCaseDataProgram(const RunCase& c);
 
 }  // namespace lvsim

@@ -118,6 +118,17 @@ std::vector<double> TomlSection::numbers(const std::string& key) const {
   return out;
 }
 
+std::vector<std::string> TomlSection::strings(const std::string& key) const {
+  const toml::array* a = node(key).as_array();
+  if (!a) fail(key, "expected an array of strings");
+  std::vector<std::string> out;
+  for (const toml::node& n : *a) {
+    if (!n.is_string()) throw InputError(file_, keyPath(key), line(n), "expected a string");
+    out.push_back(*n.value<std::string>());
+  }
+  return out;
+}
+
 std::vector<std::vector<double>> TomlSection::matrix(const std::string& key) const {
   const toml::array* a = node(key).as_array();
   if (!a) fail(key, "expected an array of arrays of numbers");

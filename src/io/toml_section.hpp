@@ -26,6 +26,7 @@ class TomlSection {
   double number(const std::string& key) const;                    // a bare number
   double quantity(const std::string& key, Kind kind) const;       // {value, units}
   std::vector<double> numbers(const std::string& key) const;      // array of numbers
+  std::vector<std::string> strings(const std::string& key) const; // array of strings
   std::vector<std::vector<double>> matrix(const std::string& key) const;  // array of arrays
   TimeTable timeTable(const std::string& key, Kind kind) const;   // inline or from CSV
   Provenance provenance(const std::string& key = "provenance") const;

@@ -1,0 +1,469 @@
+#include "io/study_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "io/h5file.hpp"
+#include "io/toml_section.hpp"
+#include "model/format.hpp"
+
+namespace lvsim {
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------------- reading ----------------
+
+template <class E>
+using Names = std::vector<std::pair<const char*, E>>;
+const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"rkg", SolverKind::Rkg}};
+const Names<CvodeMethod> kMethod{{"adams", CvodeMethod::adams}, {"bdf", CvodeMethod::bdf}};
+const Names<AtolPolicy> kAtol{{"scalar", AtolPolicy::scalar}, {"scaled", AtolPolicy::scaled}};
+const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", JacobianKind::dq}};
+const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
+const Names<bool> kOnOff{{"off", false}, {"on", true}};
+const Names<RkgCoefficients> kCoef{{"exact", RkgCoefficients::Exact}, {"tables", RkgCoefficients::Tables}};
+
+template <class E>
+E named(const TomlSection& s, const std::string& key, const std::string& v, const Names<E>& names) {
+  std::string list;
+  for (const auto& [n, e] : names) {
+    if (v == n) return e;
+    list += (list.empty() ? "" : ", ") + std::string(n);
+  }
+  s.fail(key, "unknown value '" + v + "' (" + list + ")");
+}
+
+template <class E>
+E pick(const TomlSection& s, const std::string& key, const Names<E>& names, E fallback) {
+  return s.has(key) ? named(s, key, s.string(key), names) : fallback;
+}
+
+// A non-empty array of names (an absent key keeps `fallback`).
+template <class E>
+std::vector<E> pickList(const TomlSection& s, const std::string& key, const Names<E>& names,
+                        std::vector<E> fallback) {
+  if (!s.has(key)) return fallback;
+  std::vector<E> out;
+  for (const std::string& v : s.strings(key)) out.push_back(named(s, key, v, names));
+  if (out.empty()) s.fail(key, "empty list");
+  return out;
+}
+
+double positive(const TomlSection& s, const std::string& key) {
+  const double v = s.number(key);
+  if (!(v > 0) || !std::isfinite(v)) s.fail(key, "must be a finite number > 0");
+  return v;
+}
+
+std::vector<double> positiveList(const TomlSection& s, const std::string& key) {
+  const std::vector<double> v = s.numbers(key);
+  if (v.empty()) s.fail(key, "empty list");
+  for (double x : v)
+    if (!(x > 0)) s.fail(key, "every entry must be > 0");
+  return v;
+}
+
+std::vector<int> orderList(const TomlSection& s, const std::string& key) {
+  if (!s.has(key)) return {0};
+  std::vector<int> out;
+  for (double x : s.numbers(key)) {
+    if (x != std::floor(x) || x < 0 || x > 12) s.fail(key, "every entry must be an integer 0..12 (0: default)");
+    out.push_back(static_cast<int>(x));
+  }
+  if (out.empty()) s.fail(key, "empty list");
+  return out;
+}
+
+// RKG's output grid must be a whole number of steps (runRkg's rule).
+void checkDivides(const TomlSection& s, const std::string& key, double dt, double dt_out) {
+  const double m = std::round(dt_out / dt);
+  if (m < 1 || std::abs(m * dt - dt_out) > 1e-9 * dt_out)
+    s.fail(key, "step " + formatNumber(dt, 6) + " s does not divide dt_out = " + formatNumber(dt_out, 6) + " s");
+}
+
+StudyMethod readMethod(const TomlSection& s, double dt_out) {
+  StudyMethod m;
+  m.solver = named(s, "solver", s.string("solver"), kSolver);
+  if (m.solver == SolverKind::Rkg) {
+    m.coefficients = pick(s, "coefficients", kCoef, RkgCoefficients::Exact);
+    m.dt = positive(s, "dt");
+    checkDivides(s, "dt", m.dt, dt_out);
+  } else {
+    m.method = named(s, "method", s.string("method"), kMethod);
+    m.rtol = positive(s, "rtol");
+    m.atol = pick(s, "atol", kAtol, AtolPolicy::scaled);
+    m.jacobian = pick(s, "jacobian", kJac, JacobianKind::analytic);
+    m.linear_solver = pick(s, "linear_solver", kLinSol, LinearSolverKind::dense);
+    if (s.has("max_order")) {
+      const long q = s.integer("max_order");
+      if (q < 0 || q > 12) s.fail("max_order", "must be 0 (default) .. 12");
+      m.max_order = static_cast<int>(q);
+    }
+    m.stald = pick(s, "stald", kOnOff, false);
+  }
+  if (const std::string why = inapplicable(m); !why.empty()) s.fail("solver", why);
+  s.finish();
+  return m;
+}
+
+StudyReference readReference(const TomlSection& s, double dt_out) {
+  StudyReference r;
+  r.methods = {readMethod(s.section("a"), dt_out), readMethod(s.section("b"), dt_out)};
+  if (runKey(r.methods[0]) == runKey(r.methods[1])) s.fail("b", "the two solutions must be computed differently");
+  r.resolve = positive(s, "resolve");
+  if (s.has("first_pass_rtol")) r.first_pass_rtol = positive(s, "first_pass_rtol");
+  s.finish();
+  return r;
+}
+
+CvodeBlock readBlock(const TomlSection& s) {
+  CvodeBlock b;
+  b.methods = pickList(s, "method", kMethod, {});
+  if (b.methods.empty()) s.fail("method", "missing key");
+  b.rtol = positiveList(s, "rtol");
+  b.atol = pickList(s, "atol", kAtol, b.atol);
+  b.jacobian = pickList(s, "jacobian", kJac, b.jacobian);
+  b.linear_solver = pickList(s, "linear_solver", kLinSol, b.linear_solver);
+  b.max_order = orderList(s, "max_order");
+  b.stald = pickList(s, "stald", kOnOff, b.stald);
+  s.finish();
+  return b;
+}
+
+void readGrid(const TomlSection& root, StudySpec& spec) {
+  if (root.has("grid"))
+    for (const TomlSection& b : root.sections("grid")) spec.grid.blocks.push_back(readBlock(b));
+  if (root.has("rkg")) {
+    const TomlSection s = root.section("rkg");
+    spec.grid.rkg_coefficients = pickList(s, "coefficients", kCoef, {RkgCoefficients::Exact});
+    spec.grid.rkg_dt = positiveList(s, "dt");
+    for (double dt : spec.grid.rkg_dt) checkDivides(s, "dt", dt, spec.base.driver.dt_out);
+    s.finish();
+  }
+  std::size_t skipped = 0;
+  if (expandGrid(spec.grid, &skipped).empty())
+    root.fail("grid", skipped ? "every setting of the grid is inapplicable" : "empty grid: no [[grid]] block and no [rkg]");
+}
+
+std::string text(double v) { return formatNumber(v, 17); }
+
+// ---------------- the study HDF5 file ----------------
+
+// The settings of a CVODE run apart from rtol: one `config` row of /cvode.
+std::string configKey(const StudyMethod& m) {
+  StudyMethod k = m;
+  k.rtol = 0;
+  return runKey(k);
+}
+
+struct Axis {
+  std::vector<double> values;  // sorted descending (rtol: loose to tight; dt: large to small)
+  std::size_t index(double v) const {
+    return static_cast<std::size_t>(std::find(values.begin(), values.end(), v) - values.begin());
+  }
+};
+
+Axis axisOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end(), std::greater<>());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return {v};
+}
+
+const char* kCostKeys[] = {"steps", "rhs_evals", "rhs_evals_ls", "rhs_total", "jac_evals", "lin_setups",
+                           "err_test_fails", "nonlin_conv_fails", "root_evals", "events"};
+
+const std::map<std::string, std::string> kLongNames = {
+    {"steps", "internal steps"},
+    {"rhs_evals", "right-hand side evaluations by the integrator"},
+    {"rhs_evals_ls", "right-hand side evaluations for difference-quotient Jacobians"},
+    {"rhs_total", "all right-hand side evaluations (rhs_evals + rhs_evals_ls)"},
+    {"jac_evals", "Jacobian evaluations"},
+    {"lin_setups", "linear solver setups (LU factorizations)"},
+    {"err_test_fails", "local error test failures"},
+    {"nonlin_conv_fails", "nonlinear solver convergence failures"},
+    {"root_evals", "root (witness) function evaluations"},
+    {"events", "events recorded"},
+    {"max_rel_peak", "max over time and states of |error| / peak"},
+    {"rms_rel", "RMS over states of (RMS over time of the error) / peak"},
+    {"final_rel_peak", "max over states of |error at t_final| / peak"},
+    {"scd", "significant correct digits at t_final (Bari): -log10 max |e|/|ref|"},
+    {"mescd", "mixed-error significant correct digits at t_final (Bari)"}};
+
+double metric(const GroupErrors& e, const std::string& name) {
+  if (name == "max_rel_peak") return e.max_rel_peak;
+  if (name == "rms_rel") return e.rms_rel;
+  if (name == "final_rel_peak") return e.final_rel_peak;
+  if (name == "scd") return e.scd;
+  return e.mescd;
+}
+const char* kMetrics[] = {"max_rel_peak", "rms_rel", "final_rel_peak", "scd", "mescd"};
+
+// 2-D tables [rows, cols] of every cost and error of the runs placed at (row(i), col(i)); cells
+// with no run are NaN.
+void writeTables(H5Writer& w, const std::string& g, const std::array<std::string, 2>& scales, std::size_t rows,
+                 std::size_t cols, const std::vector<std::pair<std::size_t, std::size_t>>& cell,
+                 const std::vector<const StudyRunResult*>& res) {
+  auto table = [&](const std::string& name, const std::string& units, const std::string& long_name, auto value) {
+    std::vector<double> d(rows * cols, kNaN);
+    for (std::size_t i = 0; i < res.size(); ++i) d[cell[i].first * cols + cell[i].second] = value(*res[i]);
+    w.write2D(g, name, scales, d, units, long_name);
+  };
+  table("status", "1", "1 ok, 0 failed, NaN not in the grid", [](const StudyRunResult& r) { return r.ok ? 1.0 : 0.0; });
+  table("cpu_s", "s", "thread CPU time of the integration, median over the repeats (not reproducible)",
+        [](const StudyRunResult& r) { return r.cpu_s; });
+  for (const char* k : kCostKeys)
+    table(k, "1", kLongNames.at(k), [k](const StudyRunResult& r) { return r.stats.count(k) ? r.stats.at(k) : kNaN; });
+  for (std::size_t gi = 0; gi < kNumStateGroups; ++gi)
+    for (const char* m : kMetrics) {
+      const std::string grp = toString(static_cast<StateGroup>(gi));
+      table(std::string(m) + "_" + grp, "1", kLongNames.at(m) + ", states: " + grp,
+            [gi, m](const StudyRunResult& r) { return metric(r.errors[gi], m); });
+    }
+}
+
+template <class E>
+std::string meanings(const Names<E>& names) {
+  std::string s;
+  for (const auto& [n, e] : names) s += (s.empty() ? "" : " ") + std::string(n);
+  return s;
+}
+
+void writeCodes(H5Writer& w, const std::string& g, const std::string& name, const std::string& scale,
+                const std::vector<std::int8_t>& v, const std::string& long_name, const std::string& flag_meanings) {
+  w.writeSeries(g, name, scale, v, "1", long_name);
+  std::vector<std::int8_t> values;
+  std::istringstream is(flag_meanings);
+  std::string word;
+  for (std::int8_t k = 0; is >> word; ++k) values.push_back(k);
+  w.setInt8ArrayAttr(g + "/" + name, "flag_values", values);
+  w.setStringAttr(g + "/" + name, "flag_meanings", flag_meanings);
+}
+
+void writeCvode(H5Writer& w, const StudySpec& spec, const std::vector<StudyMethod>& runs,
+                const std::vector<StudyRunResult>& results) {
+  std::vector<std::string> keys;
+  std::vector<StudyMethod> configs;
+  std::vector<double> rtols;
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].solver != SolverKind::Cvode) continue;
+    idx.push_back(i);
+    rtols.push_back(runs[i].rtol);
+    if (std::find(keys.begin(), keys.end(), configKey(runs[i])) == keys.end())
+      keys.push_back(configKey(runs[i])), configs.push_back(runs[i]);
+  }
+  if (idx.empty()) return;
+  const std::string g = "cvode";
+  const Axis rtol = axisOf(rtols);
+  std::vector<std::int32_t> config_index;
+  for (std::size_t k = 0; k < configs.size(); ++k) config_index.push_back(static_cast<std::int32_t>(k));
+  w.writeScale(g, "config", config_index, "1", "integrator setting apart from rtol (see the series over config)");
+  w.writeScale(g, "rtol", rtol.values, "1", "relative tolerance");
+  std::vector<std::int8_t> method, atol, jac, ls, stald;
+  std::vector<std::int32_t> order;
+  std::string labels;
+  for (const StudyMethod& m : configs) {
+    method.push_back(m.method == CvodeMethod::bdf), atol.push_back(m.atol == AtolPolicy::scaled);
+    jac.push_back(m.jacobian == JacobianKind::dq), ls.push_back(m.linear_solver == LinearSolverKind::klu);
+    stald.push_back(m.stald), order.push_back(m.max_order);
+    labels += (labels.empty() ? "" : ";") + configKey(m);
+  }
+  writeCodes(w, g, "method", "config", method, "CVODE linear multistep method", meanings(kMethod));
+  writeCodes(w, g, "atol_policy", "config", atol, "absolute tolerance policy", meanings(kAtol));
+  writeCodes(w, g, "jacobian", "config", jac, "Jacobian", meanings(kJac));
+  writeCodes(w, g, "linear_solver", "config", ls, "linear solver", meanings(kLinSol));
+  writeCodes(w, g, "stald", "config", stald, "BDF stability-limit detection", meanings(kOnOff));
+  w.writeSeries(g, "max_order", "config", order, "1", "maximum order (0: CVODE's default)");
+  w.setStringAttr(g, "config_labels", labels);
+  std::vector<std::pair<std::size_t, std::size_t>> cell;
+  std::vector<const StudyRunResult*> res;
+  for (std::size_t i : idx) {
+    const auto k = static_cast<std::size_t>(std::find(keys.begin(), keys.end(), configKey(runs[i])) - keys.begin());
+    cell.emplace_back(k, rtol.index(runs[i].rtol));
+    res.push_back(&results[i]);
+  }
+  writeTables(w, g, {"config", "rtol"}, configs.size(), rtol.values.size(), cell, res);
+  // Tolerance proportionality: slope of log10(error) against log10(rtol), per config and group.
+  for (std::size_t gi = 0; gi < kNumStateGroups; ++gi) {
+    std::vector<double> slope;
+    for (std::size_t k = 0; k < configs.size(); ++k) {
+      std::vector<double> x, y;
+      for (std::size_t j = 0; j < res.size(); ++j)
+        if (cell[j].first == k && res[j]->ok) x.push_back(runs[idx[j]].rtol), y.push_back(res[j]->errors[gi].max_rel_peak);
+      slope.push_back(proportionalitySlope(x, y, spec.reference.resolve));
+    }
+    const std::string grp = toString(static_cast<StateGroup>(gi));
+    w.writeSeries(g, "slope_" + grp, "config", slope, "1",
+                  "d log10(max_rel_peak_" + grp + ") / d log10(rtol), errors >= resolve only");
+  }
+}
+
+void writeRkg(H5Writer& w, const std::vector<StudyMethod>& runs, const std::vector<StudyRunResult>& results) {
+  std::vector<double> dts;
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (runs[i].solver == SolverKind::Rkg) idx.push_back(i), dts.push_back(runs[i].dt);
+  if (idx.empty()) return;
+  const std::string g = "rkg";
+  const Axis dt = axisOf(dts);
+  w.writeScale(g, "coefficients", std::vector<std::int8_t>{0, 1}, "1", "cascade coefficients");
+  w.setInt8ArrayAttr(g + "/coefficients", "flag_values", {0, 1});
+  w.setStringAttr(g + "/coefficients", "flag_meanings", meanings(kCoef));
+  w.writeScale(g, "dt", dt.values, "s", "fixed step");
+  std::vector<std::pair<std::size_t, std::size_t>> cell;
+  std::vector<const StudyRunResult*> res;
+  for (std::size_t i : idx) {
+    cell.emplace_back(runs[i].coefficients == RkgCoefficients::Tables ? 1 : 0, dt.index(runs[i].dt));
+    res.push_back(&results[i]);
+  }
+  writeTables(w, g, {"coefficients", "dt"}, 2, dt.values.size(), cell, res);
+}
+
+void writeReference(H5Writer& w, const StudySpec& spec, const ReferenceSummary& ref) {
+  const std::string g = "reference";
+  std::vector<std::int32_t> state;
+  std::string names;
+  for (std::size_t i = 0; i < ref.names.size(); ++i)
+    state.push_back(static_cast<std::int32_t>(i)), names += (names.empty() ? "" : " ") + ref.names[i];
+  w.writeScale(g, "state", state, "1", "state index (names in the attribute state_names)");
+  w.setStringAttr(g, "state_names", names);
+  w.writeSeries(g, "first_pass_peak", "state", ref.first_pass_peak, "1",
+                "max |state| of the first pass (SI units of the state); scaled atol = rtol * this");
+  w.writeSeries(g, "peak", "state", ref.peak, "1", "max |state| of reference solution a (SI units of the state)");
+  w.writeSeries(g, "final_value", "state", ref.final_value, "1", "reference solution a at t_final (SI units)");
+  w.writeSeries(g, "agreement", "state", ref.agreement, "1", "max over time |b - a| / peak (solution b against a)");
+  for (std::size_t gi = 0; gi < kNumStateGroups; ++gi)
+    w.setDoubleAttr(g, std::string("agreement_") + toString(static_cast<StateGroup>(gi)), ref.group_agreement[gi]);
+  w.setStringAttr(g, "solution_a", describe(spec.reference.methods[0]));
+  w.setStringAttr(g, "solution_b", describe(spec.reference.methods[1]));
+  w.setDoubleAttr(g, "resolve", spec.reference.resolve);
+  w.setDoubleAttr(g, "first_pass_rtol", spec.reference.first_pass_rtol);
+}
+
+}  // namespace
+
+StudySpec readStudy(const std::string& file, const std::string& kind) {
+  const toml::table doc = parseTomlFile(file);
+  const TomlSection root(doc, file, "");
+  StudySpec spec;
+  spec.file = file;
+  spec.kind = root.string("kind");
+  if (spec.kind != kind) root.fail("kind", "the file is a '" + spec.kind + "' study, not '" + kind + "'");
+  if (kind != "accuracy") root.fail("kind", "unknown study kind '" + kind + "' (accuracy)");
+  const fs::path c = root.string("case");
+  const fs::path full = c.is_absolute() ? c : fs::path(file).parent_path() / c;
+  if (!fs::is_regular_file(full)) root.fail("case", "file not found: " + full.string());
+  spec.base = readRunCase(full.string());
+  RunCase& b = spec.base;
+  if (root.has("t_final")) {
+    const double t = root.number("t_final");
+    if (!(t > b.t0) || (b.t_final > 0 && t > b.t_final))
+      root.fail("t_final", "must lie in (t0, the case's t_final] = (" + text(b.t0) + ", " + text(b.t_final) + "]");
+    b.t_final = t;
+  }
+  b.driver.dt_out = root.has("dt_out") ? positive(root, "dt_out") : (b.driver.dt_out > 0 ? b.driver.dt_out : 0.1);
+  b.driver.sample_steps = false;
+  b.eigen_dt = 0;
+  spec.scalar_atol = root.has("atol") ? positive(root, "atol") : b.cvode.atol;
+  if (root.has("repeats")) {
+    const long r = root.integer("repeats");
+    if (r < 1 || r > 99) root.fail("repeats", "must be 1..99");
+    spec.repeats = static_cast<int>(r);
+  }
+  spec.reference = readReference(root.section("reference"), b.driver.dt_out);
+  readGrid(root, spec);
+  root.finish();
+  return spec;
+}
+
+std::string studyFingerprint(const StudySpec& spec) {
+  std::ostringstream os;
+  os << "kind = " << spec.kind << "\nscalar_atol = " << text(spec.scalar_atol) << "\nrepeats = " << spec.repeats
+     << "\nreference.a = " << describe(spec.reference.methods[0]) << "\nreference.b = "
+     << describe(spec.reference.methods[1]) << "\nreference.first_pass_rtol = " << text(spec.reference.first_pass_rtol)
+     << "\n";
+  for (const auto& [k, v] : runCaseAttributes(spec.base))
+    if (k != "case.file") os << "case " << k << " = " << v << "\n";
+  return os.str();
+}
+
+H5StudyStore::H5StudyStore(std::string dir) : dir_(std::move(dir)) { fs::create_directories(dir_); }
+
+std::string H5StudyStore::path(const StudyMethod& m) const { return dir_ + "/" + runKey(m) + ".h5"; }
+
+bool H5StudyStore::load(const StudyMethod& m, StudyRunResult& out) {
+  const std::string p = path(m);
+  if (!fs::exists(p)) return false;
+  const H5Reader f(p);
+  out = {};
+  out.ok = f.intAttr("/", "ok") != 0;
+  out.message = f.stringAttr("/", "message");
+  out.failure_time = f.doubleAttr("/", "failure_time");
+  out.cpu_s = f.doubleAttr("/", "cpu_s");
+  std::istringstream keys(f.stringAttr("/", "stat_keys"));
+  for (std::string k; keys >> k;) out.stats[k] = f.doubleAttr("/", "stat_" + k);
+  for (std::size_t gi = 0; gi < kNumStateGroups; ++gi) {
+    const std::string grp = toString(static_cast<StateGroup>(gi));
+    GroupErrors& e = out.errors[gi];
+    for (auto [name, field] : {std::pair{"max_rel_peak", &e.max_rel_peak}, {"rms_rel", &e.rms_rel},
+                               {"final_rel_peak", &e.final_rel_peak}, {"scd", &e.scd}, {"mescd", &e.mescd}})
+      *field = f.doubleAttr("/", std::string(name) + "_" + grp);
+  }
+  return true;
+}
+
+void H5StudyStore::save(const StudyMethod& m, const StudyRunResult& r) {
+  H5Writer w(path(m));
+  w.setStringAttr("/", "setting", describe(m));
+  w.setIntAttr("/", "ok", r.ok ? 1 : 0);
+  w.setStringAttr("/", "message", r.message);
+  w.setDoubleAttr("/", "failure_time", r.failure_time);
+  w.setDoubleAttr("/", "cpu_s", r.cpu_s);
+  std::string keys;
+  for (const auto& [k, v] : r.stats) {
+    keys += (keys.empty() ? "" : " ") + k;
+    w.setDoubleAttr("/", "stat_" + k, v);
+  }
+  w.setStringAttr("/", "stat_keys", keys);
+  for (std::size_t gi = 0; gi < kNumStateGroups; ++gi)
+    for (const char* name : kMetrics)
+      w.setDoubleAttr("/", std::string(name) + "_" + toString(static_cast<StateGroup>(gi)), metric(r.errors[gi], name));
+  w.commit();
+}
+
+void writeStudyH5(const std::string& path, const StudySpec& spec, const std::vector<StudyMethod>& runs,
+                  const std::vector<StudyRunResult>& results, const ReferenceSummary& ref, std::size_t skipped,
+                  const ProvenanceAttrs& prov) {
+  H5Writer w(path);
+  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  w.setStringAttr("/", "study_kind", spec.kind);
+  w.setStringAttr("/", "study_file", spec.file);
+  w.setStringAttr("/", "case_file", spec.base.file);
+  w.setDoubleAttr("/", "t0", spec.base.t0);
+  w.setDoubleAttr("/", "t_final", spec.base.t_final);
+  w.setDoubleAttr("/", "dt_out", spec.base.driver.dt_out);
+  w.setDoubleAttr("/", "scalar_atol", spec.scalar_atol);
+  w.setIntAttr("/", "repeats", spec.repeats);
+  w.setIntAttr("/", "n_runs", static_cast<std::int64_t>(runs.size()));
+  w.setIntAttr("/", "n_skipped_inapplicable", static_cast<std::int64_t>(skipped));
+  std::string failed;
+  std::int64_t n_failed = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!results[i].ok) ++n_failed, failed += (failed.empty() ? "" : "\n") + describe(runs[i]) + ": " + results[i].message;
+  w.setIntAttr("/", "n_failed", n_failed);
+  w.setStringAttr("/", "failed_runs", failed);
+  for (const auto& [k, v] : runCaseAttributes(spec.base)) w.setStringAttr("/", "case." + k, v);
+  writeReference(w, spec, ref);
+  writeCvode(w, spec, runs, results);
+  writeRkg(w, runs, results);
+  w.commit();
+}
+
+}  // namespace lvsim

@@ -1,0 +1,228 @@
+#include "sim/study_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "cli/run_setup.hpp"  // buildRun: moves to the simulation layer (issue 11)
+#include "io/compare.hpp"
+#include "io/errors.hpp"
+#include "io/h5file.hpp"
+#include "model/format.hpp"
+
+namespace lvsim {
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr long kStudyMaxSteps = 1000000;  // internal steps allowed per output interval
+
+// CPU time of the calling thread (std::clock is the whole process's: wrong with -j > 1).
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+RunRecorder makeRecorder(ClosedLoopVehicle& model) {
+  RunNames names{model.stateNames(), model.stateUnits(), model.outputNames(), model.outputUnits()};
+  // The model is evaluated in the sample's mode, then put back (the integrator owns the mode).
+  auto eval = [&model](double t, const Eigen::VectorXd& y, int mode, Eigen::VectorXd& ydot, Eigen::VectorXd& out) {
+    const int keep = model.mode();
+    model.setMode(mode);
+    ydot.resize(model.size());
+    model.rhs(t, y.data(), ydot.data());
+    out = model.outputs(t, y.data()).values();
+    model.setMode(keep);
+  };
+  return RunRecorder(names, eval);
+}
+
+void integrateCvode(RunSetup& s, RunRecorder& rec, SimulatedRun& out) {
+  const RunCase& c = s.run_case;
+  DriverOptions d = c.driver;
+  d.t0 = c.t0, d.t_final = c.t_final;
+  const HybridResult r = runHybridCvode(*s.model, s.y0, c.cvode, d, &rec);
+  out.stats = r.stats;
+  out.status.ok = r.status == RunStatus::ok;
+  out.status.message = r.message;
+  if (r.failure) {
+    out.status.failure_flag = r.failure->flag();
+    out.status.failure_time = r.failure->t();
+  }
+  out.status.integrator = c.cvode.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
+  out.status.stop_rule = "event";
+}
+
+void integrateRkg(RunSetup& s, RunRecorder& rec, SimulatedRun& out) {
+  const RunCase& c = s.run_case;
+  RkgOptions o = c.rkg;
+  o.t_end = c.t_final;
+  o.output_dt = c.driver.dt_out;
+  Eigen::VectorXd y = s.y0;
+  try {
+    out.stats.addSegment(runRkg(*s.model, c.t0, y, o, rec.rkgSampleFn(), rec.rkgEventFn()));
+  } catch (const std::invalid_argument&) {
+    throw;  // an option the study got wrong (dt that does not divide dt_out): not a result
+  } catch (const std::exception& e) {  // chattering or a non-finite state
+    out.status.ok = false;
+    out.status.message = e.what();
+    out.status.failure_flag = "rkg_failure";
+    out.status.failure_time = rec.record().t.empty() ? c.t0 : rec.record().t.back();
+  }
+  out.status.integrator = "rkg";
+  out.status.stop_rule = toString(c.rkg.rule);
+}
+
+// Per state of `names`: the largest |value| over the run file's trajectory and the last value.
+void readPeaksAndFinal(const std::string& path, const std::vector<std::string>& names, std::vector<double>& peak,
+                       std::vector<double>& final_value) {
+  const H5Reader f(path);
+  peak.clear(), final_value.clear();
+  for (const std::string& n : names) {
+    const std::vector<double> v = f.readSeries("/trajectory/" + n);
+    double p = 0;
+    for (double x : v) p = std::max(p, std::fabs(x));
+    peak.push_back(p);
+    final_value.push_back(v.empty() ? kNaN : v.back());
+  }
+}
+
+}  // namespace
+
+RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector<double>& peaks) {
+  RunCase c = spec.base;
+  c.solver = m.solver;
+  if (m.solver == SolverKind::Rkg) {
+    c.rkg.dt = m.dt;
+    c.rkg_coefficients = m.coefficients;
+    return c;
+  }
+  CvodeOptions& o = c.cvode;
+  o.method = m.method, o.rtol = m.rtol, o.jacobian = m.jacobian, o.linear_solver = m.linear_solver;
+  o.max_order = m.max_order, o.stald = m.stald;
+  o.max_steps = kStudyMaxSteps;  // a study measures the work, it does not cut a run short for it
+  o.atol = spec.scalar_atol;
+  o.atol_vec.clear();
+  if (m.atol == AtolPolicy::scaled) {
+    if (peaks.empty()) throw std::logic_error("study: scaled atol before the first pass");
+    for (double p : peaks) o.atol_vec.push_back(m.rtol * std::max(p, kPeakFloor));
+  }
+  return c;
+}
+
+SimulatedRun simulate(const RunCase& c, const DataProgramResult& data) {
+  RunSetup s = buildRun(c, data);
+  RunRecorder rec = makeRecorder(*s.model);
+  SimulatedRun out;
+  const double cpu0 = threadCpuSeconds();
+  if (c.solver == SolverKind::Cvode) integrateCvode(s, rec, out);
+  else integrateRkg(s, rec, out);
+  out.cpu_s = threadCpuSeconds() - cpu0;
+  out.status.variant = c.variant == Variant::Resolved ? "resolved" : "1967-literal";
+  out.status.impact_law = c.stop.impact == ImpactLaw::Seed ? "seed" : "momentum";
+  out.record = rec.record();
+  return out;
+}
+
+ReferenceSummary prepareReference(const StudySpec& spec, const DataProgramResult& data, const std::string& dir,
+                                  const ProvenanceAttrs& prov) {
+  fs::create_directories(dir);
+  ReferenceSummary ref;
+  ref.file_a = dir + "/a.h5", ref.file_b = dir + "/b.h5";
+  const std::string pass1 = dir + "/pass1.h5";
+  auto solve = [&](const StudyMethod& m, const std::vector<double>& peaks, const std::string& path,
+                   const std::string& key) {
+    if (fs::exists(path)) return;  // resume: the same settings wrote it (the study file is in DIR)
+    const RunCase c = studyCase(spec, m, peaks);
+    const SimulatedRun r = simulate(c, data);
+    if (!r.status.ok)
+      throw InputError(spec.file, key, 0, "the reference run (" + describe(m) + ") failed: " + r.status.message);
+    writeRunH5(path, r.record, r.stats, r.status, runCaseAttributes(c), prov);
+  };
+  StudyMethod first;
+  first.method = CvodeMethod::adams, first.rtol = spec.reference.first_pass_rtol, first.atol = AtolPolicy::scalar;
+  solve(first, {}, pass1, "reference.first_pass_rtol");
+  ref.names = buildRun(spec.base, data).model->stateNames();
+  std::vector<double> unused;
+  readPeaksAndFinal(pass1, ref.names, ref.first_pass_peak, unused);
+  solve(spec.reference.methods[0], ref.first_pass_peak, ref.file_a, "reference.a");
+  solve(spec.reference.methods[1], ref.first_pass_peak, ref.file_b, "reference.b");
+  readPeaksAndFinal(ref.file_a, ref.names, ref.peak, ref.final_value);
+  CompareOptions opt;
+  opt.variables = ref.names;
+  const CompareResult agree = compareRuns(ref.file_b, ref.file_a, opt);
+  ref.group_agreement.fill(0.0);
+  for (const VariableError& v : agree.variables) {
+    ref.agreement.push_back(v.max_rel_peak);
+    for (std::size_t g : {std::size_t{0}, static_cast<std::size_t>(stateGroup(v.name))})
+      ref.group_agreement[g] = std::max(ref.group_agreement[g], v.max_rel_peak);
+  }
+  return ref;
+}
+
+void checkReference(const StudySpec& spec, const ReferenceSummary& ref) {
+  const double worst = ref.group_agreement[0];
+  if (!(worst <= spec.reference.resolve / 10))
+    throw InputError(spec.file, "reference.resolve", 0,
+                     "the two reference solutions differ by " + formatNumber(worst, 3) +
+                         " of peak, more than resolve/10 = " + formatNumber(spec.reference.resolve / 10, 3) +
+                         " (tighten the reference or raise resolve)");
+}
+
+StudyRunner::StudyRunner(const StudySpec& spec, const DataProgramResult& data, const ReferenceSummary& ref,
+                         std::string scratch_dir)
+    : spec_(spec), data_(data), ref_(ref), scratch_(std::move(scratch_dir)) {}
+
+StudyRunResult StudyRunner::operator()(const StudyMethod& m) const {
+  const RunCase c = studyCase(spec_, m, ref_.first_pass_peak);
+  std::vector<double> cpu;
+  SimulatedRun r;
+  for (int k = 0; k < std::max(1, spec_.repeats); ++k) {
+    r = simulate(c, data_);  // deterministic: every repeat computes the same numbers
+    cpu.push_back(r.cpu_s);
+  }
+  StudyRunResult out;
+  out.ok = r.status.ok;
+  out.message = r.status.message;
+  out.failure_time = r.status.ok ? kNaN : r.status.failure_time;
+  out.cpu_s = median(cpu);
+  const StatMap& t = r.stats.total;
+  for (const char* k : {"steps", "rhs_evals", "rhs_evals_ls", "jac_evals", "lin_setups", "err_test_fails",
+                        "nonlin_conv_fails", "root_evals"})
+    out.stats[k] = t.count(k) ? t.at(k) : 0.0;
+  out.stats["rhs_total"] = out.stats["rhs_evals"] + out.stats["rhs_evals_ls"];
+  out.stats["events"] = static_cast<double>(r.record.events.size());
+  out.stats["segments"] = static_cast<double>(r.stats.segments.size());
+  if (!out.ok) {
+    out.errors.fill({kNaN, kNaN, kNaN, kNaN, kNaN});
+    return out;
+  }
+  // Errors over time: lvsim compare's metrics on a scratch run file (the reference is file A).
+  const std::string path = scratch_ + "/" + runKey(m) + ".run.h5";
+  writeRunH5(path, r.record, r.stats, r.status, runCaseAttributes(c), {});
+  CompareOptions opt;
+  opt.variables = ref_.names;
+  const CompareResult cmp = compareRuns(path, ref_.file_a, opt);
+  fs::remove(path);
+  StateErrors e;
+  const Eigen::VectorXd& y_end = r.record.y.back();
+  for (std::size_t i = 0; i < ref_.names.size(); ++i) {
+    const VariableError& v = cmp.variables[i];
+    e.max_abs.push_back(v.max_abs), e.rms.push_back(v.rms), e.peak.push_back(v.peak);
+    e.final_abs.push_back(std::fabs(y_end(static_cast<Eigen::Index>(i)) - ref_.final_value[i]));
+    e.final_ref.push_back(ref_.final_value[i]);
+    const double scale = m.solver == SolverKind::Cvode && m.atol == AtolPolicy::scalar
+                             ? spec_.scalar_atol / m.rtol
+                             : std::max(ref_.first_pass_peak[i], kPeakFloor);
+    e.atol_over_rtol.push_back(scale);
+  }
+  out.errors = groupErrors(ref_.names, e);
+  return out;
+}
+
+}  // namespace lvsim
