@@ -64,6 +64,11 @@ void prepareDir(const std::string& dir, const std::string& fingerprint) {
     throw InputError(dir, "-o", 0,
                      "holds the results of a study with other settings (" + path + "); use another directory");
   writeTextAtomically(path, fingerprint);
+  // A killed study may have left temporary files (never under a final name): remove them.
+  fs::remove_all(dir + "/scratch");
+  if (fs::is_directory(dir + "/runs"))
+    for (const fs::directory_entry& e : fs::directory_iterator(dir + "/runs"))
+      if (e.path().filename().string().find(".tmp") != std::string::npos) fs::remove(e.path());
 }
 
 void printReference(const StudySpec& spec, const ReferenceSummary& ref) {
