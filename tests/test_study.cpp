@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -208,4 +209,57 @@ TEST(StudyFile, BadInputNamesTheKey) {
                                                     grid))
                 .find("reference.b: the two solutions must be computed differently"),
             std::string::npos);
+}
+
+// `--breakpoints stop` on a B.4 gain case: g3 and g4 step at TGC8 and TGC9, so the RHS jumps there.
+// Keeping CVODE's history across a jump failed (CV_ERR_FAILURE at t = TGC8: every step from the
+// breakpoint carries the full jump); the driver now starts a new segment where the RHS jumps and
+// keeps the history where it is continuous. The stop run must then agree with the reinit run to
+// the tolerance level (both integrate the same pieces; rtol 1e-8 -> 1e-5 of peak is generous).
+#include "cli/run_setup.hpp"
+#include "io/run_case.hpp"
+
+namespace {
+
+std::string b4Case() {
+  std::ifstream in(LVSIM_SOURCE_DIR "/tests/data/case_small.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  const auto v = s.find("\"vehicle_small.toml\"");
+  s.replace(v, 20, "\"" LVSIM_SOURCE_DIR "/tests/data/vehicle_small.toml\"");
+  const auto g0 = s.find("[control.gains]"), g1 = s.find("[wind]");
+  s.replace(g0, g1 - g0,
+            "[control.gains]\nform = \"B.4\"\na_o = 0.9\na_1 = 0.69\ng_31 = 0.3\ng_32 = 0.1\ng_41 = 0.02\n"
+            "g_42 = 0.01\nTGC8 = 3.0\nTGC9 = 6.0\n\n");
+  const std::string path = std::filesystem::temp_directory_path() / "lvsim_b4_case.toml";
+  std::ofstream(path) << s;
+  return path;
+}
+
+HybridResult runWith(BreakpointPolicy p, const std::string& file) {
+  RunCase c = readRunCase(file);
+  c.cvode.breakpoints = p;
+  c.cvode.rtol = 1e-8;
+  RunSetup s = buildRun(c);
+  DriverOptions d = c.driver;
+  d.t0 = c.t0, d.t_final = c.t_final;
+  return runHybridCvode(*s.model, s.y0, c.cvode, d);
+}
+
+}  // namespace
+
+TEST(BreakpointsStop, B4GainStepsPassAndAgreeWithReinit) {
+  const std::string file = b4Case();
+  const HybridResult stop = runWith(BreakpointPolicy::stop, file);
+  ASSERT_EQ(stop.status, RunStatus::ok) << stop.message;
+  const HybridResult reinit = runWith(BreakpointPolicy::reinit, file);
+  ASSERT_EQ(reinit.status, RunStatus::ok) << reinit.message;
+  EXPECT_DOUBLE_EQ(stop.t_end, reinit.t_end);
+  // Both stop at every breakpoint; stop starts a new segment only at TGC8 and TGC9 (the jumps).
+  EXPECT_EQ(stop.stats.segments.size(), 3u);
+  EXPECT_GT(reinit.stats.segments.size(), 3u);
+  const Eigen::VectorXd diff = (stop.y_end - reinit.y_end).cwiseAbs();
+  const double scale = reinit.y_end.cwiseAbs().maxCoeff();
+  EXPECT_LT(diff.maxCoeff(), 1e-5 * scale);
 }

@@ -69,19 +69,27 @@ def style(label):
     return dict(linestyle=ls, marker=marker, markersize=4)
 
 
-def work_precision(f, outdir, cost, xlabel, name):
+def is_main(label):
+    """The default settings (method x atol policy) and RKG; the rest are variants."""
+    return label.startswith("rkg") or len(label.split()) == 2
+
+
+def work_precision(f, outdir, cost, xlabel, name, keep=is_main):
     fig, ax = plt.subplots(figsize=(7, 5))
-    for lab, _, get in series(f):
+    lines = [s for s in series(f) if keep(s[0])]
+    colors = plt.cm.tab20(np.linspace(0, 1, max(len(lines), 2)))
+    for (lab, _, get), color in zip(lines, colors):
         x, y = get(cost), get("max_rel_peak_all")
         ok = np.isfinite(x) & np.isfinite(y) & (y > 0)
         if ok.any():
-            ax.loglog(x[ok], y[ok], label=lab, **style(lab))
+            ax.loglog(x[ok], y[ok], label=lab, color=color, **style(lab))
     resolve = f["reference"].attrs["resolve"]
     ax.axhline(resolve, color="grey", linewidth=0.8)
     ax.text(ax.get_xlim()[0], resolve, " resolve", va="bottom", color="grey", fontsize=8)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("max over time and states of |error| / peak")
-    ax.set_title("Work-precision: %s" % os.path.basename(attr(f, "case_file")))
+    ax.set_title("Work-precision: %s%s" % (os.path.basename(attr(f, "case_file")),
+                                             "" if keep is is_main else " (variants)"))
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -99,7 +107,7 @@ def proportionality(f, outdir, name):
         for k, lab in enumerate(config_labels(g)):
             y = g["max_rel_peak_" + grp][k, :]
             ok = np.isfinite(y) & (y > 0)
-            if ok.any():
+            if ok.any() and is_main(lab):
                 s = g["slope_" + grp][k]
                 ax.loglog(rtol[ok], y[ok], label="%s (slope %.2f)" % (lab, s), **style(lab))
         ax.loglog(rtol, rtol, color="grey", linewidth=0.8, label="error = rtol")
@@ -250,6 +258,10 @@ def main():
         work_precision(f, outdir, "cpu_s", "CPU time of the integration [s]", "error_vs_cpu.png")
         work_precision(f, outdir, "rhs_total", "right-hand side evaluations (incl. difference quotients)",
                        "error_vs_rhs.png")
+        if any(not is_main(s[0]) for s in series(f)):
+            work_precision(f, outdir, "cpu_s", "CPU time of the integration [s]", "error_vs_cpu_variants.png",
+                           keep=lambda lab: not lab.startswith("rkg"))
+            figures.append(("error vs CPU, every CVODE setting", "error_vs_cpu_variants.png"))
         if "cvode" in f:
             proportionality(f, outdir, "tolerance_proportionality.png")
             figures.append(("tolerance proportionality", "tolerance_proportionality.png"))

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "io/h5file.hpp"
+#include "model/closed_loop.hpp"  // kEigenRoundingTol
 
 namespace lvsim {
 
@@ -311,7 +312,7 @@ double stiffnessRatio(const Eigen::VectorXcd& lambda) {
   const double lmax = lambda.cwiseAbs().maxCoeff();
   double hi = 0, lo = std::numeric_limits<double>::infinity();
   for (const auto& l : lambda)
-    if (l.real() < -1e-12 * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
+    if (l.real() < -kEigenRoundingTol * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
   return hi > 0 ? hi / lo : 0.0;
 }
 

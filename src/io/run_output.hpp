@@ -91,8 +91,8 @@ struct RunStatusInfo {
   std::string variant, impact_law, stop_rule;
 };
 
-// Max |Re| / min |Re| over the eigenvalues with Re < -1e-12 max|lambda| (0 if there are none): the
-// definition of ClosedLoopVehicle::linearize.
+// Max |Re| / min |Re| over the eigenvalues with Re < -kEigenRoundingTol max|lambda| (0 if there are
+// none): the definition of ClosedLoopVehicle::linearize.
 double stiffnessRatio(const Eigen::VectorXcd& lambda);
 
 // Units of the time derivative of a quantity in `units`: "rad" -> "rad/s", "rad s" -> "rad",

@@ -487,7 +487,7 @@ Linearization ClosedLoopVehicle::linearize(double t, const double* y) {
   const double lmax = L.eigenvalues.cwiseAbs().maxCoeff();
   double hi = 0, lo = std::numeric_limits<double>::infinity();
   for (const auto& l : L.eigenvalues)
-    if (l.real() < -1e-9 * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
+    if (l.real() < -kEigenRoundingTol * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
   L.stiffness_ratio = hi > 0 ? hi / lo : 0.0;
   return L;
 }

@@ -134,11 +134,16 @@ struct Outputs {
   Eigen::VectorXd values() const;
 };
 
+// Eigenvalues with Re >= -kEigenRoundingTol * max|lambda| are rounding-level zeros in the stiffness
+// ratio: sqrt(DBL_EPSILON), the perturbation of a double zero eigenvalue (the drift Y, Y_dot is a
+// Jordan block of order 2) under a perturbation of J of size DBL_EPSILON * |J|.
+inline constexpr double kEigenRoundingTol = 1.4901161193847656e-08;
+
 struct Linearization {
   Eigen::MatrixXd J;
   Eigen::VectorXd b;                // ydot = J y + b in the current mode at this t
   Eigen::VectorXcd eigenvalues;
-  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-9 max|lambda| (drops the drift zeros)
+  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -kEigenRoundingTol max|lambda|
 };
 
 class ClosedLoopVehicle : public HybridOde {

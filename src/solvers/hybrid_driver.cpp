@@ -61,6 +61,7 @@ class Run {
   void record(const EventRecord& ev);
   bool handleRoot(double t, const Eigen::VectorXd& y_root);
   void atStopTime(double t, const Eigen::VectorXd& y_stop);
+  bool rhsJumps(double t, const Eigen::VectorXd& y);
   void restart(double t, const Eigen::VectorXd& y);
   void closeSegment();
   SolverFailure fail(double t, const std::string& flag, const std::string& detail) const;
@@ -248,11 +249,28 @@ void Run::atStopTime(double t, const Eigen::VectorXd& y_stop) {
   } else {
     publish(t, y_stop, mode_before, evs, y);
   }
-  if (opt_.breakpoints == BreakpointPolicy::reinit || evs.size() > 1) {
+  if (opt_.breakpoints == BreakpointPolicy::reinit || evs.size() > 1 || rhsJumps(t, y)) {
     restart(t, y);
   } else {
     integ_->setStopTime(stops_[next_stop_]);
   }
+}
+
+// Does the RHS jump at the breakpoint t (the left piece, which the segment sees at its end, against
+// the right piece)? Under `stop` such a breakpoint still needs a new segment: CVODE's history
+// carries the left slope, so every step from t has a local error of about h |f+ - f-|, and the
+// error test cannot pass within its allowed failures (CV_ERR_FAILURE at the B.4 gain steps TGC8,
+// TGC9). A continuous RHS (a kink, a table knot) agrees to rounding: 64 ulp per component.
+bool Run::rhsJumps(double t, const Eigen::VectorXd& y) {
+  const Eigen::Index n = y.size();
+  Eigen::VectorXd left(n), right(n);
+  model_.rhs(t, y.data(), left.data());
+  model_.beginSegment(t);
+  model_.rhs(t, y.data(), right.data());
+  const double ulp64 = 64 * std::numeric_limits<double>::epsilon();
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (std::fabs(right(i) - left(i)) > ulp64 * std::max(std::fabs(left(i)), std::fabs(right(i)))) return true;
+  return false;
 }
 
 // New segment at t (after an event or a breakpoint). Stops within the fuzz of t merge with it.
