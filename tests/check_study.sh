@@ -69,7 +69,7 @@ c = xr.open_dataset(sys.argv[1], group="cvode", engine="h5netcdf")
 assert c.max_rel_peak_bending.dims == ("config", "rtol"), c.max_rel_peak_bending.dims
 assert list(c.rtol.values) == [1e-4, 1e-6, 1e-8], c.rtol.values
 r = xr.open_dataset(sys.argv[1], group="rkg", engine="h5netcdf")
-assert r.steps.dims == ("coefficients", "dt")
+assert r.steps.dims == ("setting", "dt")
 ref = xr.open_dataset(sys.argv[1], group="reference", engine="h5netcdf")
 assert ref.agreement.dims == ("state",) and float(ref.agreement.max()) <= ref.attrs["resolve"] / 10
 PYEOF

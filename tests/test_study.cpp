@@ -116,8 +116,8 @@ TEST(Study, GridIsAProductWithoutRepeatsOrInapplicableSettings) {
   EXPECT_EQ(skipped, 2u + 1u + 0u);
   ASSERT_EQ(runs.size(), 6u + 1u + 2u);
   EXPECT_EQ(describe(runs[0]), "cvode-adams rtol=0.0001 atol=scaled jac=analytic ls=dense q=0 stald=0");
-  EXPECT_EQ(describe(runs.back()), "rkg-exact dt=0.005");
-  EXPECT_EQ(runKey(runs.back()), "rkg-exact_dt-0.005");
+  EXPECT_EQ(describe(runs.back()), "rkg-exact rule=held dt=0.005");
+  EXPECT_EQ(runKey(runs.back()), "rkg-exact_rule-held_dt-0.005");
 }
 
 TEST(Study, ExecutorKeepsOrderResumesAndIsIndependentOfThreads) {
@@ -256,9 +256,13 @@ TEST(BreakpointsStop, B4GainStepsPassAndAgreeWithReinit) {
   const HybridResult reinit = runWith(BreakpointPolicy::reinit, file);
   ASSERT_EQ(reinit.status, RunStatus::ok) << reinit.message;
   EXPECT_DOUBLE_EQ(stop.t_end, reinit.t_end);
-  // Both stop at every breakpoint; stop starts a new segment only at TGC8 and TGC9 (the jumps).
-  EXPECT_EQ(stop.stats.segments.size(), 3u);
-  EXPECT_GT(reinit.stats.segments.size(), 3u);
+  // Both stop at every breakpoint; reinit starts a new segment at each, stop only where the RHS
+  // jumps (here TGC8 and TGC9 are the only breakpoints; the other segments begin at stop events).
+  std::vector<double> starts;
+  for (const StatMap& seg : stop.stats.segments) starts.push_back(seg.at("t_start"));
+  EXPECT_NE(std::find(starts.begin(), starts.end(), 3.0), starts.end());
+  EXPECT_NE(std::find(starts.begin(), starts.end(), 6.0), starts.end());
+  EXPECT_LE(stop.stats.segments.size(), reinit.stats.segments.size());
   const Eigen::VectorXd diff = (stop.y_end - reinit.y_end).cwiseAbs();
   const double scale = reinit.y_end.cwiseAbs().maxCoeff();
   EXPECT_LT(diff.maxCoeff(), 1e-5 * scale);

@@ -9,9 +9,12 @@ JOBS=${2:-2}
 OUT=/tmp/lvsim-studies
 mkdir -p "$OUT" "$SRC/docs/studies/img"
 cd "$SRC"  # relative paths: the study's settings file records them as written
-for kind in accuracy; do
-  "$BUILD/lvsim" study "$kind" "configs/studies/$kind.toml" -o "$OUT/$kind" -j "$JOBS"
-  for png in "$OUT/$kind"/*.png; do cp "$png" "$SRC/docs/studies/img/${kind}_$(basename "$png")"; done
-  sed -E "s#\]\(([a-z_]+\.png)\)#](img/${kind}_\1)#" "$OUT/$kind/report.md" > "$SRC/docs/studies/$kind.md"
-  echo "docs/studies/$kind.md"
+# study file (configs/studies/NAME.toml) : KIND
+for entry in accuracy:accuracy reference_stop:accuracy reference_aero:accuracy rkg_order_stop:rkg-order \
+    rkg_order_smooth:rkg-order; do
+  name=${entry%%:*} kind=${entry##*:}
+  "$BUILD/lvsim" study "$kind" "configs/studies/$name.toml" -o "$OUT/$name" -j "$JOBS"
+  for png in "$OUT/$name"/*.png; do cp "$png" "$SRC/docs/studies/img/${name}_$(basename "$png")"; done
+  sed -E "s#\]\(([a-z_]+\.png)\)#](img/${name}_\1)#" "$OUT/$name/report.md" > "$SRC/docs/studies/$name.md"
+  echo "docs/studies/$name.md"
 done

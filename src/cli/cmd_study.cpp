@@ -127,8 +127,8 @@ int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
 
 void addStudyCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<StudyArgs>();
-  CLI::App* sub = app.add_subcommand("study", "Integrator studies on a case: accuracy (work-precision)");
-  sub->add_option("kind", args->kind, "study kind")->required()->check(CLI::IsMember({"accuracy"}));
+  CLI::App* sub = app.add_subcommand("study", "Integrator studies on a case: accuracy (work-precision), rkg-order (RKG step halving)");
+  sub->add_option("kind", args->kind, "study kind")->required()->check(CLI::IsMember({"accuracy", "rkg-order"}));
   sub->add_option("study", args->file, "study file (TOML, docs/study-format.md)")->required();
   sub->add_option("-o,--output", args->dir, "output directory (resumed if it holds this study)")->required();
   sub->add_option("-j,--jobs", args->jobs, "parallel runs (default: the number of cores)")->check(CLI::PositiveNumber);

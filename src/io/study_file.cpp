@@ -29,6 +29,7 @@ const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", Jaco
 const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
 const Names<bool> kOnOff{{"off", false}, {"on", true}};
 const Names<RkgCoefficients> kCoef{{"exact", RkgCoefficients::Exact}, {"tables", RkgCoefficients::Tables}};
+const Names<StopRule> kRule{{"held", StopRule::held}, {"located", StopRule::located}, {"1967-clamp", StopRule::clamp1967}};
 
 template <class E>
 E named(const TomlSection& s, const std::string& key, const std::string& v, const Names<E>& names) {
@@ -93,6 +94,7 @@ StudyMethod readMethod(const TomlSection& s, double dt_out) {
   m.solver = named(s, "solver", s.string("solver"), kSolver);
   if (m.solver == SolverKind::Rkg) {
     m.coefficients = pick(s, "coefficients", kCoef, RkgCoefficients::Exact);
+    m.rule = pick(s, "rule", kRule, StopRule::held);
     m.dt = positive(s, "dt");
     checkDivides(s, "dt", m.dt, dt_out);
   } else {
@@ -143,6 +145,7 @@ void readGrid(const TomlSection& root, StudySpec& spec) {
   if (root.has("rkg")) {
     const TomlSection s = root.section("rkg");
     spec.grid.rkg_coefficients = pickList(s, "coefficients", kCoef, {RkgCoefficients::Exact});
+    spec.grid.rkg_rules = pickList(s, "rule", kRule, {StopRule::held});
     spec.grid.rkg_dt = positiveList(s, "dt");
     for (double dt : spec.grid.rkg_dt) checkDivides(s, "dt", dt, spec.base.driver.dt_out);
     s.finish();
@@ -308,22 +311,35 @@ void writeCvode(H5Writer& w, const StudySpec& spec, const std::vector<StudyMetho
 void writeRkg(H5Writer& w, const std::vector<StudyMethod>& runs, const std::vector<StudyRunResult>& results) {
   std::vector<double> dts;
   std::vector<std::size_t> idx;
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    if (runs[i].solver == SolverKind::Rkg) idx.push_back(i), dts.push_back(runs[i].dt);
+  std::vector<std::pair<RkgCoefficients, StopRule>> settings;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].solver != SolverKind::Rkg) continue;
+    idx.push_back(i), dts.push_back(runs[i].dt);
+    const std::pair<RkgCoefficients, StopRule> s{runs[i].coefficients, runs[i].rule};
+    if (std::find(settings.begin(), settings.end(), s) == settings.end()) settings.push_back(s);
+  }
   if (idx.empty()) return;
   const std::string g = "rkg";
   const Axis dt = axisOf(dts);
-  w.writeScale(g, "coefficients", std::vector<std::int8_t>{0, 1}, "1", "cascade coefficients");
-  w.setInt8ArrayAttr(g + "/coefficients", "flag_values", {0, 1});
-  w.setStringAttr(g + "/coefficients", "flag_meanings", meanings(kCoef));
+  std::vector<std::int32_t> setting;
+  std::vector<std::int8_t> coef, rule;
+  for (const auto& [c, r] : settings) {
+    setting.push_back(static_cast<std::int32_t>(setting.size()));
+    coef.push_back(c == RkgCoefficients::Tables), rule.push_back(static_cast<std::int8_t>(r));
+  }
+  w.writeScale(g, "setting", setting, "1", "RKG setting apart from dt (see the series over setting)");
   w.writeScale(g, "dt", dt.values, "s", "fixed step");
+  writeCodes(w, g, "coefficients", "setting", coef, "cascade coefficients", meanings(kCoef));
+  writeCodes(w, g, "rule", "setting", rule, "gimbal-stop rule at step boundaries", meanings(kRule));
   std::vector<std::pair<std::size_t, std::size_t>> cell;
   std::vector<const StudyRunResult*> res;
   for (std::size_t i : idx) {
-    cell.emplace_back(runs[i].coefficients == RkgCoefficients::Tables ? 1 : 0, dt.index(runs[i].dt));
+    const std::pair<RkgCoefficients, StopRule> s{runs[i].coefficients, runs[i].rule};
+    cell.emplace_back(static_cast<std::size_t>(std::find(settings.begin(), settings.end(), s) - settings.begin()),
+                      dt.index(runs[i].dt));
     res.push_back(&results[i]);
   }
-  writeTables(w, g, {"coefficients", "dt"}, 2, dt.values.size(), cell, res);
+  writeTables(w, g, {"setting", "dt"}, settings.size(), dt.values.size(), cell, res);
 }
 
 void writeReference(H5Writer& w, const StudySpec& spec, const ReferenceSummary& ref) {
@@ -356,7 +372,8 @@ StudySpec readStudy(const std::string& file, const std::string& kind) {
   spec.file = file;
   spec.kind = root.string("kind");
   if (spec.kind != kind) root.fail("kind", "the file is a '" + spec.kind + "' study, not '" + kind + "'");
-  if (kind != "accuracy") root.fail("kind", "unknown study kind '" + kind + "' (accuracy)");
+  if (kind != "accuracy" && kind != "rkg-order")
+    root.fail("kind", "unknown study kind '" + kind + "' (accuracy, rkg-order)");
   const fs::path c = root.string("case");
   const fs::path full = c.is_absolute() ? c : fs::path(file).parent_path() / c;
   if (!fs::is_regular_file(full)) root.fail("case", "file not found: " + full.string());
@@ -379,6 +396,8 @@ StudySpec readStudy(const std::string& file, const std::string& kind) {
   }
   spec.reference = readReference(root.section("reference"), b.driver.dt_out);
   readGrid(root, spec);
+  if (kind == "rkg-order" && (!spec.grid.blocks.empty() || spec.grid.rkg_dt.empty()))
+    root.fail(spec.grid.blocks.empty() ? "rkg" : "grid", "an rkg-order study has an [rkg] sweep and no [[grid]] block");
   root.finish();
   return spec;
 }

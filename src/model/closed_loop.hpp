@@ -135,9 +135,11 @@ struct Outputs {
 };
 
 // Eigenvalues with Re >= -kEigenRoundingTol * max|lambda| are rounding-level zeros in the stiffness
-// ratio: sqrt(DBL_EPSILON), the perturbation of a double zero eigenvalue (the drift Y, Y_dot is a
-// Jordan block of order 2) under a perturbation of J of size DBL_EPSILON * |J|.
-inline constexpr double kEigenRoundingTol = 1.4901161193847656e-08;
+// ratio. The drift (Y, Y_dot: a double zero eigenvalue, a Jordan block of order 2) is split by
+// rounding by about sqrt(DBL_EPSILON kappa) max|lambda| (1.0e-8 measured on the reference vehicle at
+// liftoff); 1e-6 leaves a factor 100 for the eigenvector conditioning kappa and stays 170 times
+// below the slowest physical pole there (1.7e-4 max|lambda|).
+inline constexpr double kEigenRoundingTol = 1e-6;
 
 struct Linearization {
   Eigen::MatrixXd J;

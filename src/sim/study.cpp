@@ -52,7 +52,8 @@ const char* toString(AtolPolicy p) { return p == AtolPolicy::scalar ? "scalar" :
 
 std::string describe(const StudyMethod& m) {
   if (m.solver == SolverKind::Rkg)
-    return std::string("rkg-") + (m.coefficients == RkgCoefficients::Exact ? "exact" : "tables") + " dt=" + num(m.dt);
+    return std::string("rkg-") + (m.coefficients == RkgCoefficients::Exact ? "exact" : "tables") +
+           " rule=" + toString(m.rule) + " dt=" + num(m.dt);
   return std::string("cvode-") + methodName(m.method) + " rtol=" + num(m.rtol) + " atol=" + toString(m.atol) +
          " jac=" + (m.jacobian == JacobianKind::analytic ? "analytic" : "dq") +
          " ls=" + (m.linear_solver == LinearSolverKind::klu ? "klu" : "dense") + " q=" + std::to_string(m.max_order) +
@@ -99,11 +100,12 @@ std::vector<StudyMethod> expandGrid(const AccuracyGrid& g, std::size_t* skipped)
                   add(m);
                 }
   for (RkgCoefficients c : g.rkg_coefficients)
-    for (double dt : g.rkg_dt) {
-      StudyMethod m;
-      m.solver = SolverKind::Rkg, m.coefficients = c, m.dt = dt;
-      add(m);
-    }
+    for (StopRule rule : g.rkg_rules)
+      for (double dt : g.rkg_dt) {
+        StudyMethod m;
+        m.solver = SolverKind::Rkg, m.coefficients = c, m.rule = rule, m.dt = dt;
+        add(m);
+      }
   if (skipped) *skipped = n_skipped;
   return out;
 }

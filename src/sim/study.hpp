@@ -42,9 +42,11 @@ struct StudyMethod {
   int max_order = 0;  // 0: CVODE's default
   bool stald = false;
   RkgCoefficients coefficients = RkgCoefficients::Exact;
+  StopRule rule = StopRule::held;  // the gimbal-stop rule at step boundaries
   double dt = 0;
 };
-// "cvode-adams rtol=1e-08 atol=scaled jac=analytic ls=dense q=0 stald=0" or "rkg-exact dt=0.001".
+// "cvode-adams rtol=1e-08 atol=scaled jac=analytic ls=dense q=0 stald=0" or
+// "rkg-exact rule=held dt=0.001".
 std::string describe(const StudyMethod& m);
 // A stable file-name key of the setting (the per-run result file is DIR/runs/<key>.h5).
 std::string runKey(const StudyMethod& m);
@@ -66,6 +68,7 @@ struct CvodeBlock {
 struct AccuracyGrid {
   std::vector<CvodeBlock> blocks;
   std::vector<RkgCoefficients> rkg_coefficients;  // RKG sweep (empty: none)
+  std::vector<StopRule> rkg_rules{StopRule::held};
   std::vector<double> rkg_dt;
 };
 
@@ -79,7 +82,7 @@ struct StudyReference {
 
 struct StudySpec {
   std::string file;   // the study file
-  std::string kind;   // accuracy
+  std::string kind;   // accuracy | rkg-order (the same engine; rkg-order has the RKG sweep only)
   RunCase base;       // the case, with the study's span and output grid
   double scalar_atol = 1e-10;
   int repeats = 1;    // CPU time: median over this many identical runs

@@ -99,6 +99,8 @@ RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector
   c.solver = m.solver;
   if (m.solver == SolverKind::Rkg) {
     c.rkg.dt = m.dt;
+    c.rkg.rule = m.rule;
+    c.stop.rule = m.rule == StopRule::clamp1967 ? StopEquations::Clamp1967 : StopEquations::Event;
     c.rkg_coefficients = m.coefficients;
     return c;
   }
