@@ -90,6 +90,8 @@ void writeReport(const std::string& dir) {
 int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
   const bool existed = fs::exists(a.dir);
   try {
+    if (a.kind != "accuracy" && a.kind != "rkg-order")
+      throw InputError("", "KIND", 0, "'" + a.kind + "' is not a study kind (accuracy, rkg-order; events and stiffness are not implemented)");
     if (existed && !fs::is_directory(a.dir)) throw InputError(a.dir, "-o", 0, "exists and is not a directory");
     const StudySpec spec = readStudy(a.file, a.kind);
     std::size_t skipped = 0;
@@ -128,7 +130,7 @@ int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
 void addStudyCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<StudyArgs>();
   CLI::App* sub = app.add_subcommand("study", "Integrator studies on a case: accuracy (work-precision), rkg-order (RKG step halving)");
-  sub->add_option("kind", args->kind, "study kind")->required()->check(CLI::IsMember({"accuracy", "rkg-order"}));
+  sub->add_option("kind", args->kind, "study kind: accuracy | rkg-order")->required();  // checked by readStudy
   sub->add_option("study", args->file, "study file (TOML, docs/study-format.md)")->required();
   sub->add_option("-o,--output", args->dir, "output directory (resumed if it holds this study)")->required();
   sub->add_option("-j,--jobs", args->jobs, "parallel runs (default: the number of cores)")->check(CLI::PositiveNumber);
