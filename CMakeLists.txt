@@ -82,6 +82,11 @@ file(GLOB LVSIM_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
 add_library(lvsim_cli STATIC ${LVSIM_CLI_SRC})
 target_link_libraries(lvsim_cli PUBLIC lvsim_solvers lvsim_io CLI11::CLI11)
 add_dependencies(lvsim_cli lvsim_version)
+# The study runs (src/sim/study_run.cpp) call buildRun and the run recorder until the simulation
+# layer absorbs them: a temporary cycle of static libraries (CMake repeats them on the link line).
+target_link_libraries(lvsim_sim PUBLIC lvsim_cli)
+# `lvsim study` runs validation/study_report.py from the source tree for its figures and report.
+target_compile_definitions(lvsim_cli PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(lvsim src/main.cpp)
 target_link_libraries(lvsim PRIVATE lvsim_cli)
 

@@ -67,24 +67,30 @@ void warnTablesConditioning(const CoefficientTable& table, const std::string& ve
 
 }  // namespace
 
-RunSetup buildRun(const RunCase& c) {
-  RunSetup s;
-  s.run_case = c;
-  const std::string& vehicle_file = c.vehicle;  // readRunCase resolved it against the case file
-  s.input_files = {c.file, vehicle_file};
-  const VehicleDescription v = readVehicleToml(vehicle_file);
+DataProgramResult runCaseDataProgram(const RunCase& c) {
+  const VehicleDescription v = readVehicleToml(c.vehicle);  // readRunCase resolved it against the case file
   if (c.t0 < v.nodes.front() || c.t_final > v.nodes.back())  // no silent end-hold of the tables
     throw InputError(c.file, c.t0 < v.nodes.front() ? "t0" : "t_final", 0,
                      "[" + formatNumber(c.t0, 10) + ", " + formatNumber(c.t_final, 10) + "] s leaves the vehicle's time nodes [" +
-                         formatNumber(v.nodes.front(), 10) + ", " + formatNumber(v.nodes.back(), 10) + "] s (" + vehicle_file + ")");
+                         formatNumber(v.nodes.front(), 10) + ", " + formatNumber(v.nodes.back(), 10) + "] s (" + c.vehicle + ")");
+  try {
+    return runDataProgram(v, c.variant);
+  } catch (const std::domain_error& e) {
+    throw InputError(c.vehicle, "", 0, e.what());
+  }
+}
+
+RunSetup buildRun(const RunCase& c) { return buildRun(c, runCaseDataProgram(c)); }
+
+RunSetup buildRun(const RunCase& c, const DataProgramResult& data) {
+  RunSetup s;
+  s.run_case = c;
+  const std::string& vehicle_file = c.vehicle;
+  s.input_files = {c.file, vehicle_file};
   for (const std::string& f : vehicleTableFiles(vehicle_file)) s.input_files.push_back(f);
   if (c.wind.kind != "none") s.input_files.push_back(c.wind.profile_file);
   if (!c.aero_table.empty()) s.input_files.push_back(c.aero_table);
-  try {
-    s.data = runDataProgram(v, c.variant);
-  } catch (const std::domain_error& e) {
-    throw InputError(vehicle_file, "", 0, e.what());
-  }
+  s.data = data;
   if (!s.data.cascade_error.empty()) {
     if (c.solver == SolverKind::Rkg)
       throw InputError(vehicle_file, "", 0, s.data.cascade_error + " (the RKG path needs the cascade)");

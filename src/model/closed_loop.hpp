@@ -135,11 +135,18 @@ struct Outputs {
   Eigen::VectorXd values() const;
 };
 
+// Eigenvalues with Re >= -kEigenRoundingTol * max|lambda| are rounding-level zeros in the stiffness
+// ratio. The drift (Y, Y_dot: a double zero eigenvalue, a Jordan block of order 2) is split by
+// rounding by about sqrt(DBL_EPSILON kappa) max|lambda| (1.0e-8 measured on the reference vehicle at
+// liftoff); 1e-6 leaves a factor 100 for the eigenvector conditioning kappa and stays 170 times
+// below the slowest physical pole there (1.7e-4 max|lambda|).
+inline constexpr double kEigenRoundingTol = 1e-6;
+
 struct Linearization {
   Eigen::MatrixXd J;
   Eigen::VectorXd b;                // ydot = J y + b in the current mode at this t
   Eigen::VectorXcd eigenvalues;
-  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-9 max|lambda| (drops the drift zeros)
+  double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -kEigenRoundingTol max|lambda|
 };
 
 class ClosedLoopVehicle : public HybridOde {
