@@ -295,8 +295,13 @@ H5Writer::H5Writer(const std::string& path)
   Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   // CLOSE_SEMI: H5Fclose fails instead of deferring the close while objects are still open, so the
   // rename in commit() never races a pending flush.
+  // Root attributes in dense storage with the 1.8 file format (as netCDF-4 writes): compact storage
+  // caps an object header message at 64 KiB, too small for the stored input texts (a vehicle's
+  // table CSV is ~330 KB).
   if (!fcpl.ok() || !fapl.ok() ||
       H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0 ||
+      H5Pset_attr_phase_change(fcpl.get(), 0, 0) < 0 ||
+      H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0 ||
       H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI) < 0)
     writeFail(path, "", "cannot set up file properties");
   m_file = H5Fcreate(m_tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
