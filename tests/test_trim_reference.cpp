@@ -22,6 +22,8 @@ class ReferenceTrim : public ::testing::Test {
     return t;
   }
   static RunSetup* setup_;
+  static void linearEqualsDirectSolve();
+  static void nonlinearAeroConverges();
 };
 RunSetup* ReferenceTrim::setup_ = nullptr;
 
@@ -31,7 +33,13 @@ double relDiff(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return ((a - b).cwiseAbs().array() / b.cwiseAbs().cwiseMax(kZero).array()).maxCoeff();
 }
 
-TEST_F(ReferenceTrim, KinsolEqualsTheDirectLinearSolveAtEveryNode) {
+// ctest runs each test in its own process: one test, one Data Program of the reference vehicle.
+TEST_F(ReferenceTrim, LinearTrimEqualsTheDirectSolveAndNonlinearAeroConvergesAtEveryNode) {
+  linearEqualsDirectSolve();
+  nonlinearAeroConverges();
+}
+
+void ReferenceTrim::linearEqualsDirectSolve() {
   ClosedLoopVehicle& m = *setup_->model;
   for (double t : nodes()) {
     const TrimResult r = trimAt(m, t, TrimSpec{});
@@ -59,7 +67,7 @@ AeroTable2D crossflowTable(const DataProgramResult& d) {
   return AeroTable2D(t, alpha, cn, xcp);
 }
 
-TEST_F(ReferenceTrim, NonlinearAeroConvergesAtEveryNode) {
+void ReferenceTrim::nonlinearAeroConverges() {
   const RunCase& c = setup_->run_case;
   ClosedLoopVehicle& lin = *setup_->model;
   const std::vector<double> t = nodes();
