@@ -50,15 +50,20 @@ target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen)
 file(GLOB LVSIM_SOLVERS_SRC CONFIGURE_DEPENDS src/solvers/*.cpp)
 add_library(lvsim_solvers STATIC ${LVSIM_SOLVERS_SRC})
 target_link_libraries(lvsim_solvers PUBLIC lvsim_model
-  SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
+
+# Simulation layer: problem, integrator choice, observer, solution (no file formats).
+file(GLOB LVSIM_SIM_SRC CONFIGURE_DEPENDS src/sim/*.cpp)
+add_library(lvsim_sim STATIC ${LVSIM_SIM_SRC})
+target_link_libraries(lvsim_sim PUBLIC lvsim_solvers)
 
 # IO: TOML input, CSV, HDF5 output, text listings.
 file(GLOB LVSIM_IO_SRC CONFIGURE_DEPENDS src/io/*.cpp)
 add_library(lvsim_io STATIC ${LVSIM_IO_SRC})
 target_include_directories(lvsim_io PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(lvsim_io PUBLIC lvsim_model tomlplusplus::tomlplusplus
+target_link_libraries(lvsim_io PUBLIC lvsim_sim tomlplusplus::tomlplusplus
   ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 
 # The command-line program wires them.

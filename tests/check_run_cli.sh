@@ -43,6 +43,40 @@ PY
 "$lvsim" compare "$tmp/rkg.h5" "$tmp/cvode.h5" --vars beta,phi,Y,eta_1,Ys_1 --tol 1e-3 > "$tmp/cmp.txt" \
   || { cat "$tmp/cmp.txt"; fail "compare"; }
 
+# ARKODE (an explicit and an implicit table, the mass-matrix form) writes the same run file, named
+# by its table, and agrees with CVODE as the RKG path does.
+for table in ARKODE_DORMAND_PRINCE_7_4_5 ARKODE_KVAERNO_7_4_5; do
+  "$lvsim" run "$src/tests/data/case_small.toml" -o "$tmp/arkode.h5" --solver arkode --table $table > /dev/null \
+    || fail "arkode $table run"
+  $py - "$tmp/arkode.h5" "arkode:$table" <<'PY' || fail "arkode $table run file"
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+txt = lambda v: v.decode() if isinstance(v, bytes) else str(v)
+assert txt(f.attrs["integrator"]) == sys.argv[2] == txt(f["config"].attrs["solver.integrator"]), txt(f.attrs["integrator"])
+assert txt(f.attrs["status"]) == "ok" and f["solver"].attrs["mass_solves"] > 0
+PY
+  "$lvsim" compare "$tmp/arkode.h5" "$tmp/cvode.h5" --vars beta,phi,Y,eta_1,Ys_1 --tol 1e-3 > "$tmp/cmp.txt" \
+    || { cat "$tmp/cmp.txt"; fail "compare arkode $table"; }
+done
+
+# An override the integrator does not read, a NaN, an unknown table or integrator: one line naming
+# the option, exit 2, no file.
+bad_override() {  # EXPECTED-FRAGMENT ARGS...
+  local expect=$1; shift
+  rm -f "$tmp/bad.h5"
+  "$lvsim" run "$src/tests/data/case_small.toml" -o "$tmp/bad.h5" "$@" 2> "$tmp/err"; rc=$?
+  [ $rc -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -qF -- "$expect" "$tmp/err" && [ ! -e "$tmp/bad.h5" ] \
+    || fail "lvsim run $*: rc $rc: $(cat "$tmp/err")"
+}
+bad_override "--dt: applies to RKG only" --dt 0.001
+bad_override "--rtol: applies to CVODE and ARKODE only" --solver rkg --dt 0.001 --rtol 1e-6
+bad_override "--rtol: must be finite and > 0, got nan" --rtol nan
+bad_override "--dt: must be finite and > 0, got nan" --solver rkg --dt nan
+bad_override "--table: applies to ARKODE only" --table ARKODE_VERNER_8_5_6
+bad_override "--table: unknown ARKODE table 'ARKODE_DOPRI'" --solver arkode --table ARKODE_DOPRI
+bad_override "--method: applies to CVODE only" --solver arkode --method adams
+bad_override "--solver" --solver lsoda
+
 "$lvsim" run "$src/tests/data/case_fail.toml" -o "$tmp/fail.h5" 2> "$tmp/err"; rc=$?
 [ $rc -eq 3 ] || fail "forced failure exit code $rc (expected 3)"
 [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "failure message is not one line: $(cat "$tmp/err")"

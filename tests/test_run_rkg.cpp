@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "cli/run_setup.hpp"
+#include "io/run_case.hpp"
 #include "solvers/hybrid_driver.hpp"
 #include "solvers/rkg.hpp"
 #include "support/closed_loop_vehicle.hpp"
@@ -29,7 +29,7 @@ RunCase smallCase(SolverKind solver, RkgCoefficients coefficients) {
 }
 
 Eigen::VectorXd cvodeReference(const RunCase& c) {
-  RunSetup s = buildRun(c);
+  Problem s = buildCaseProblem(c);
   CvodeOptions o;
   o.rtol = 1e-13, o.atol = 1e-16, o.jacobian = JacobianKind::analytic, o.max_steps = 1000000;
   DriverOptions d;
@@ -41,7 +41,7 @@ Eigen::VectorXd cvodeReference(const RunCase& c) {
 }
 
 Eigen::VectorXd rkgFinal(const RunCase& c, double dt) {
-  RunSetup s = buildRun(c);
+  Problem s = buildCaseProblem(c);
   RkgOptions o;
   o.dt = dt, o.t_end = c.t_final;
   Eigen::VectorXd y = s.y0;

@@ -1,119 +1,86 @@
 #include "cli/cmd_run.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
 #include "cli/provenance.hpp"
-#include "cli/run_setup.hpp"
 #include "io/errors.hpp"
+#include "io/run_case.hpp"
 #include "io/run_output.hpp"
+#include "sim/simulate.hpp"
 
 namespace lvsim {
 
 namespace {
 
 struct RunArgs {
-  std::string case_file, output, solver, method, breakpoints;
+  std::string case_file, output, solver, method, table, breakpoints;
   double dt = 0, rtol = 0;
+  CLI::Option *dt_opt = nullptr, *rtol_opt = nullptr, *method_opt = nullptr, *table_opt = nullptr,
+              *breakpoints_opt = nullptr;
 };
+
+// An override the chosen integrator does not read is an error, not silently dropped.
+void requireKind(const RunCase& c, const CLI::Option* opt, std::initializer_list<SolverKind> kinds, const char* who) {
+  if (opt->count() == 0) return;
+  for (SolverKind k : kinds)
+    if (c.solver == k) return;
+  throw InputError("", opt->get_name(), 0, std::string("applies to ") + who + " only, but the integrator is " +
+                                               integratorName(c));
+}
+
+double positiveFinite(const CLI::Option* opt, double v) {
+  if (!(std::isfinite(v) && v > 0)) throw InputError("", opt->get_name(), 0, "must be finite and > 0, got " + opt->as<std::string>());
+  return v;
+}
 
 // Command-line overrides of the case file (recorded in the output's command_line and /config).
 void applyOverrides(const RunArgs& a, RunCase& c) {
   if (a.solver == "cvode") c.solver = SolverKind::Cvode;
+  if (a.solver == "arkode") c.solver = SolverKind::Arkode;
   if (a.solver == "rkg") c.solver = SolverKind::Rkg;
+  requireKind(c, a.method_opt, {SolverKind::Cvode}, "CVODE");
+  requireKind(c, a.table_opt, {SolverKind::Arkode}, "ARKODE");
+  requireKind(c, a.dt_opt, {SolverKind::Rkg}, "RKG");
+  requireKind(c, a.rtol_opt, {SolverKind::Cvode, SolverKind::Arkode}, "CVODE and ARKODE");
+  requireKind(c, a.breakpoints_opt, {SolverKind::Cvode, SolverKind::Arkode}, "CVODE and ARKODE");
   if (a.method == "bdf") c.cvode.method = CvodeMethod::bdf;
   if (a.method == "adams") c.cvode.method = CvodeMethod::adams;
   if (c.cvode.method == CvodeMethod::adams) c.cvode.stald = false;  // STALD is a BDF option
-  if (a.dt > 0) c.rkg.dt = a.dt;
-  if (a.rtol > 0) c.cvode.rtol = a.rtol;
-  if (a.breakpoints == "ignore") c.cvode.breakpoints = BreakpointPolicy::ignore;
-  if (a.breakpoints == "stop") c.cvode.breakpoints = BreakpointPolicy::stop;
-  if (a.breakpoints == "reinit") c.cvode.breakpoints = BreakpointPolicy::reinit;
+  if (a.table_opt->count()) {
+    if (!findArkodeTable(a.table)) throw InputError("", "--table", 0, "unknown ARKODE table '" + a.table + "'");
+    c.arkode.table = a.table;
+  }
+  if (a.dt_opt->count()) c.rkg.dt = positiveFinite(a.dt_opt, a.dt);
+  if (a.rtol_opt->count()) c.cvode.rtol = c.arkode.rtol = positiveFinite(a.rtol_opt, a.rtol);
+  if (a.breakpoints_opt->count()) {
+    const BreakpointPolicy p = a.breakpoints == "ignore" ? BreakpointPolicy::ignore
+                               : a.breakpoints == "stop" ? BreakpointPolicy::stop
+                                                         : BreakpointPolicy::reinit;
+    c.cvode.breakpoints = c.arkode.breakpoints = p;
+  }
   if (c.solver == SolverKind::Rkg && !(c.rkg.dt > 0))
     throw InputError(c.file, "solver.dt", 0, "the RKG path needs a step: solver.dt or --dt");
-}
-
-RunRecorder makeRecorder(ClosedLoopVehicle& model, double eigen_dt) {
-  RunNames names{model.stateNames(), model.stateUnits(), model.outputNames(), model.outputUnits()};
-  // The model is evaluated in the sample's mode, then put back (the integrator owns the mode).
-  auto eval = [&model](double t, const Eigen::VectorXd& y, int mode, Eigen::VectorXd& ydot, Eigen::VectorXd& out) {
-    const int keep = model.mode();
-    model.setMode(mode);
-    ydot.resize(model.size());
-    model.rhs(t, y.data(), ydot.data());
-    out = model.outputs(t, y.data()).values();
-    model.setMode(keep);
-  };
-  auto eigen = [&model](double t, const Eigen::VectorXd& y, int mode) {
-    const int keep = model.mode();
-    model.setMode(mode);
-    Eigen::VectorXcd lambda = model.linearize(t, y.data()).eigenvalues;
-    model.setMode(keep);
-    return lambda;
-  };
-  return RunRecorder(names, eval, eigen, eigen_dt);
-}
-
-std::string integratorName(const RunCase& c) {
-  if (c.solver == SolverKind::Rkg) return "rkg";
-  return c.cvode.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
-}
-
-RunStatusInfo runCvode(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
-  const RunCase& c = s.run_case;
-  DriverOptions d = c.driver;
-  d.t0 = c.t0, d.t_final = c.t_final;
-  const HybridResult r = runHybridCvode(*s.model, s.y0, c.cvode, d, &rec);
-  stats = r.stats;
-  RunStatusInfo st;
-  st.ok = r.status == RunStatus::ok;
-  st.message = r.message;
-  if (r.failure) {
-    st.failure_flag = r.failure->flag();
-    st.failure_time = r.failure->t();
-    for (const WeightedError& w : r.failure->worst()) st.worst.emplace_back(w.name, w.value);
-  }
-  return st;
-}
-
-RunStatusInfo runFixedStep(RunSetup& s, RunRecorder& rec, SolverStats& stats) {
-  const RunCase& c = s.run_case;
-  RkgOptions o = c.rkg;
-  o.t_end = c.t_final;
-  if (c.driver.dt_out > 0) o.output_dt = c.driver.dt_out;
-  Eigen::VectorXd y = s.y0;
-  RunStatusInfo st;
-  try {
-    stats.addSegment(runRkg(*s.model, c.t0, y, o, rec.rkgSampleFn(), rec.rkgEventFn()));
-  } catch (const std::exception& e) {  // chattering or a non-finite state: keep what was computed
-    st.ok = false;
-    st.message = e.what();
-    st.failure_flag = "rkg_failure";
-    st.failure_time = rec.record().t.empty() ? c.t0 : rec.record().t.back();
-  }
-  return st;
 }
 
 int runCase(const RunArgs& a, int argc, char** argv) {
   try {
     RunCase c = readRunCase(a.case_file);
     applyOverrides(a, c);
-    RunSetup s = buildRun(c);
-    RunRecorder rec = makeRecorder(*s.model, c.eigen_dt);
-    SolverStats stats;
-    RunStatusInfo st = c.solver == SolverKind::Cvode ? runCvode(s, rec, stats) : runFixedStep(s, rec, stats);
-    st.integrator = integratorName(c);
-    st.variant = c.variant == Variant::Resolved ? "resolved" : "1967-literal";
-    st.impact_law = c.stop.impact == ImpactLaw::Seed ? "seed" : "momentum";
-    st.stop_rule = c.solver == SolverKind::Rkg ? toString(c.rkg.rule) : "event";
-    writeRunH5(a.output, rec.record(), stats, st, runCaseAttributes(c), makeProvenance(argc, argv, s.input_files));
+    Problem p = buildCaseProblem(c);
+    const RunOutcome run = simulate(p, c);
+    const RunStatusInfo& st = run.status;
+    writeRunH5(a.output, run.record, run.solution.stats, st, runCaseAttributes(c),
+               makeProvenance(argc, argv, {c.file, c.vehicle}));
     if (!st.ok) {
       std::cerr << "lvsim run: " << a.case_file << ": solver failed: " << st.message << " (partial results in "
                 << a.output << ")\n";
       return 3;
     }
-    std::cout << "lvsim run: " << st.integrator << ", " << rec.record().t.size() << " samples, "
-              << rec.record().events.size() << " events, " << stats.total["steps"] << " steps -> " << a.output << "\n";
+    std::cout << "lvsim run: " << st.integrator << ", " << run.record.t.size() << " samples, "
+              << run.record.events.size() << " events, " << run.solution.stats.total.at("steps") << " steps -> "
+              << a.output << "\n";
     return 0;
   } catch (const InputError& e) {
     std::cerr << "lvsim run: " << e.what() << "\n";
@@ -128,15 +95,18 @@ int runCase(const RunArgs& a, int argc, char** argv) {
 
 void addRunCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* sub = app.add_subcommand("run", "Simulation: the closed-loop vehicle through a case, CVODE or RKG");
+  CLI::App* sub = app.add_subcommand("run", "Simulation: the closed-loop vehicle through a case, CVODE, ARKODE or RKG");
   sub->add_option("case", args->case_file, "case file (TOML)")->required();  // the reader reports a missing file in one line
   sub->add_option("-o,--output", args->output, "HDF5 run file")->required();
-  sub->add_option("--solver", args->solver, "override the case's solver")->check(CLI::IsMember({"cvode", "rkg"}));
-  sub->add_option("--method", args->method, "override the CVODE method")->check(CLI::IsMember({"bdf", "adams"}));
-  sub->add_option("--dt", args->dt, "RKG step (s)")->check(CLI::PositiveNumber);
-  sub->add_option("--rtol", args->rtol, "CVODE relative tolerance")->check(CLI::PositiveNumber);
-  sub->add_option("--breakpoints", args->breakpoints, "CVODE breakpoint policy")
-      ->check(CLI::IsMember({"ignore", "stop", "reinit"}));
+  sub->add_option("--solver", args->solver, "override the case's solver")
+      ->check(CLI::IsMember({"cvode", "arkode", "rkg"}));
+  args->method_opt = sub->add_option("--method", args->method, "override the CVODE method")
+                         ->check(CLI::IsMember({"bdf", "adams"}));
+  args->table_opt = sub->add_option("--table", args->table, "override the ARKODE table (docs/case-format.md)");
+  args->dt_opt = sub->add_option("--dt", args->dt, "RKG step (s)");
+  args->rtol_opt = sub->add_option("--rtol", args->rtol, "CVODE / ARKODE relative tolerance");
+  args->breakpoints_opt = sub->add_option("--breakpoints", args->breakpoints, "CVODE / ARKODE breakpoint policy")
+                              ->check(CLI::IsMember({"ignore", "stop", "reinit"}));
   sub->callback([args, argc, argv]() {
     const int rc = runCase(*args, argc, argv);
     if (rc != 0) throw CLI::RuntimeError(rc);

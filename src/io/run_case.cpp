@@ -6,7 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/errors.hpp"
 #include "io/toml_section.hpp"
+#include "io/vehicle_toml.hpp"
 
 namespace lvsim {
 
@@ -24,7 +26,7 @@ const Names<Interp> kInterp{{"linear", Interp::Linear}, {"cubic", Interp::Cubic}
 const Names<NotchOption> kNotch{{"A", NotchOption::A}, {"B", NotchOption::B}, {"C", NotchOption::C}};
 const Names<ImpactLaw> kImpact{{"seed", ImpactLaw::Seed}, {"momentum", ImpactLaw::Momentum}};
 const Names<StopEquations> kStopEq{{"event", StopEquations::Event}, {"1967-clamp", StopEquations::Clamp1967}};
-const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"rkg", SolverKind::Rkg}};
+const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"arkode", SolverKind::Arkode}, {"rkg", SolverKind::Rkg}};
 const Names<CvodeMethod> kMethod{{"bdf", CvodeMethod::bdf}, {"adams", CvodeMethod::adams}};
 const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
 const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", JacobianKind::dq}};
@@ -298,13 +300,22 @@ AeroConfig readAero(const TomlSection& s, RunCase& rc) {
 
 // ---------------- [solver], [output] ----------------
 
-const std::set<std::string> kCvodeKeys{"method", "rtol", "atol", "max_order", "stald", "linear_solver",
-                                       "jacobian", "h0", "hmin", "hmax", "max_steps", "breakpoints"};
-const std::set<std::string> kRkgKeys{"dt", "rule", "form", "coefficients"};
+// Which integrators read which [solver] keys (a key of another integrator is an error).
+struct SolverKeys {
+  const char* owner;  // for the message: "is OWNER option"
+  std::set<SolverKind> kinds;
+  std::set<std::string> keys;
+};
+const SolverKeys kSolverKeys[] = {
+    {"a CVODE", {SolverKind::Cvode}, {"method", "max_order", "stald", "linear_solver", "jacobian"}},
+    {"a CVODE or ARKODE", {SolverKind::Cvode, SolverKind::Arkode},
+     {"rtol", "atol", "h0", "hmin", "hmax", "max_steps", "breakpoints"}},
+    {"an ARKODE", {SolverKind::Arkode}, {"table", "fixed_step"}},
+    {"an RKG", {SolverKind::Rkg}, {"dt", "rule", "form", "coefficients"}}};
 
-CvodeOptions readCvode(const TomlSection& s) {
-  CvodeOptions o;
-  o.method = pick(s, "method", kMethod, o.method);
+// The keys CVODE and ARKODE share (tolerances, step bounds, work limit, breakpoint policy).
+template <class Options>
+void readAdaptive(const TomlSection& s, Options& o) {
   o.rtol = positiveOr(s, "rtol", o.rtol);
   if (s.isArray("atol")) {
     o.atol_vec = s.numbers("atol");
@@ -314,6 +325,18 @@ CvodeOptions readCvode(const TomlSection& s) {
   } else {
     o.atol = positiveOr(s, "atol", o.atol);
   }
+  o.h0 = nonNegativeOr(s, "h0", 0.0);
+  o.hmin = nonNegativeOr(s, "hmin", 0.0);
+  o.hmax = nonNegativeOr(s, "hmax", 0.0);
+  if (o.hmax > 0 && o.hmin > o.hmax) s.fail("hmin", "exceeds hmax");
+  o.max_steps = integerAtLeast(s, "max_steps", o.max_steps, 1);
+  o.breakpoints = pick(s, "breakpoints", kBreak, o.breakpoints);
+}
+
+CvodeOptions readCvode(const TomlSection& s) {
+  CvodeOptions o;
+  o.method = pick(s, "method", kMethod, o.method);
+  readAdaptive(s, o);
   const long qmax = o.method == CvodeMethod::bdf ? 5 : 12;
   o.max_order = static_cast<int>(integerAtLeast(s, "max_order", 0, 0));
   if (o.max_order > qmax) s.fail("max_order", "must be 0 (default) or 1.." + std::to_string(qmax) + " for this method");
@@ -323,25 +346,33 @@ CvodeOptions readCvode(const TomlSection& s) {
   o.jacobian = pick(s, "jacobian", kJac, o.jacobian);
   if (o.linear_solver == LinearSolverKind::klu && o.jacobian != JacobianKind::analytic)
     s.fail("linear_solver", "klu needs jacobian = \"analytic\" (CVODE has no sparse difference-quotient Jacobian)");
-  o.h0 = nonNegativeOr(s, "h0", 0.0);
-  o.hmin = nonNegativeOr(s, "hmin", 0.0);
-  o.hmax = nonNegativeOr(s, "hmax", 0.0);
-  if (o.hmax > 0 && o.hmin > o.hmax) s.fail("hmin", "exceeds hmax");
-  o.max_steps = integerAtLeast(s, "max_steps", o.max_steps, 1);
-  o.breakpoints = pick(s, "breakpoints", kBreak, o.breakpoints);
+  return o;
+}
+
+ArkodeOptions readArkode(const TomlSection& s) {
+  ArkodeOptions o;
+  if (s.has("table")) o.table = s.string("table");
+  const ArkodeTable* t = findArkodeTable(o.table);
+  if (!t) s.fail("table", "unknown ARKODE table '" + o.table + "' (" + arkodeTableList() + ")");
+  readAdaptive(s, o);
+  o.fixed_step = nonNegativeOr(s, "fixed_step", 0.0);
+  if (o.fixed_step == 0 && t->embedded_order == 0)
+    s.fail("table", o.table + " has no embedded error estimate: it needs fixed_step > 0");
   return o;
 }
 
 void readSolver(const TomlSection& s, RunCase& rc) {
   rc.solver = pick(s, "kind", kSolver, SolverKind::Cvode);
-  const bool cvode = rc.solver == SolverKind::Cvode;
-  for (const std::string& k : cvode ? kRkgKeys : kCvodeKeys)
-    if (s.has(k)) s.fail(k, std::string("is ") + (cvode ? "an RKG" : "a CVODE") + " option, but solver.kind = \"" +
-                                (cvode ? "cvode" : "rkg") + "\"");
-  if (cvode) {
-    rc.cvode = readCvode(s);
-    rc.options.accel = AccelMethod::LU;
-  } else {
+  for (const SolverKeys& group : kSolverKeys)
+    if (!group.kinds.count(rc.solver))
+      for (const std::string& k : group.keys)
+        if (s.has(k))
+          s.fail(k, std::string("is ") + group.owner + " option, but solver.kind = \"" + nameOf(kSolver, rc.solver) +
+                        "\"");
+  rc.options.accel = AccelMethod::LU;
+  if (rc.solver == SolverKind::Cvode) rc.cvode = readCvode(s);
+  if (rc.solver == SolverKind::Arkode) rc.arkode = readArkode(s);
+  if (rc.solver == SolverKind::Rkg) {
     rc.rkg.dt = s.number("dt");
     if (!(rc.rkg.dt > 0)) s.fail("dt", "must be > 0");
     rc.rkg.rule = pick(s, "rule", kRule, StopRule::held);
@@ -361,9 +392,6 @@ void readOutput(const TomlSection& s, RunCase& rc) {
   d.t_final = rc.t_final;
   d.dt_out = nonNegativeOr(s, "dt_out", 0.0);
   d.sample_steps = flagOr(s, "sample_steps", false);
-  if (rc.solver == SolverKind::Rkg)
-    for (const char* k : {"chatter_max_events", "chatter_window"})
-      if (s.has(k)) s.fail(k, "is a CVODE driver option, but solver.kind = \"rkg\"");
   d.chatter_max_events = static_cast<int>(integerAtLeast(s, "chatter_max_events", d.chatter_max_events, 1));
   d.chatter_window = positiveOr(s, "chatter_window", d.chatter_window);
   d.max_switches_per_instant =
@@ -372,7 +400,7 @@ void readOutput(const TomlSection& s, RunCase& rc) {
   if (rc.solver == SolverKind::Rkg) {
     RkgOptions& r = rc.rkg;
     r.t_end = rc.t_final;
-    r.max_transitions_per_instant = d.max_switches_per_instant;
+    r.guard = guardOf(d);
     r.output_dt = d.sample_steps ? 0.0 : d.dt_out;  // output_dt = 0: a sample every step
     const double m = std::round(r.output_dt / r.dt);
     if (r.output_dt > 0 && (m < 1 || std::abs(m * r.dt - r.output_dt) > 1e-9 * r.output_dt))
@@ -434,6 +462,17 @@ void controlAttributes(const ControlConfig& c, std::map<std::string, std::string
   a["control.gains.a2_equals_a0"] = text(p.a2_equals_a0);
 }
 
+template <class Options>
+void adaptiveAttributes(const Options& o, std::map<std::string, std::string>& a) {
+  a["solver.rtol"] = text(o.rtol);
+  a["solver.atol"] = o.atol_vec.empty() ? text(o.atol) : text(o.atol_vec);
+  a["solver.h0"] = text(o.h0);
+  a["solver.hmin"] = text(o.hmin);
+  a["solver.hmax"] = text(o.hmax);
+  a["solver.max_steps"] = std::to_string(o.max_steps);
+  a["solver.breakpoints"] = nameOf(kBreak, o.breakpoints);
+}
+
 }  // namespace
 
 RunCase readRunCase(const std::string& file) {
@@ -493,20 +532,19 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   a["solver.accel"] = nameOf(kAccel, c.options.accel);
   a["solver.coefficient_breaks"] = text(c.options.coefficient_breaks);
   a["solver.wind_breaks"] = text(c.options.wind_breaks);
+  a["solver.integrator"] = integratorName(c);
   if (c.solver == SolverKind::Cvode) {
     const CvodeOptions& o = c.cvode;
     a["solver.method"] = nameOf(kMethod, o.method);
-    a["solver.rtol"] = text(o.rtol);
-    a["solver.atol"] = o.atol_vec.empty() ? text(o.atol) : text(o.atol_vec);
+    adaptiveAttributes(o, a);
     a["solver.max_order"] = std::to_string(o.max_order);
     a["solver.stald"] = text(o.stald);
     a["solver.linear_solver"] = nameOf(kLinSol, o.linear_solver);
     a["solver.jacobian"] = nameOf(kJac, o.jacobian);
-    a["solver.h0"] = text(o.h0);
-    a["solver.hmin"] = text(o.hmin);
-    a["solver.hmax"] = text(o.hmax);
-    a["solver.max_steps"] = std::to_string(o.max_steps);
-    a["solver.breakpoints"] = nameOf(kBreak, o.breakpoints);
+  } else if (c.solver == SolverKind::Arkode) {
+    a["solver.table"] = c.arkode.table;
+    adaptiveAttributes(c.arkode, a);
+    a["solver.fixed_step"] = text(c.arkode.fixed_step);
   } else {
     a["solver.dt"] = text(c.rkg.dt);
     a["solver.rule"] = nameOf(kRule, c.rkg.rule);
@@ -521,6 +559,31 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   a["output.max_switches_per_instant"] = std::to_string(c.driver.max_switches_per_instant);
   a["output.eigen_dt"] = text(c.eigen_dt);
   return a;
+}
+
+WindAngleSource windAngleSource(const RunCase& c) {
+  if (c.wind.kind == "none") return {};
+  return [c](const ReferenceTrajectory& traj, const std::vector<double>& times, std::string& description) {
+    try {
+      const WindSetup setup = buildWindSetup(c.wind, &traj);
+      description = setup.description;
+      // alpha_w at the given knots plus every profile breakpoint crossed (alphaWTable adds them).
+      return makeWindExcitation(c.wind, setup, traj).alphaWTable(times);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError(c.file, "wind", 0, e.what());
+    }
+  };
+}
+
+Problem buildCaseProblem(const RunCase& c) {
+  const VehicleDescription v = readVehicleToml(c.vehicle);  // readRunCase resolved it against the case file
+  try {
+    return buildProblem(c, v, windAngleSource(c));
+  } catch (const CaseError& e) {
+    throw InputError(e.inVehicle() ? c.vehicle : c.file, e.key(), 0, e.what());
+  }
 }
 
 }  // namespace lvsim

@@ -107,9 +107,12 @@ void checkRecord(const std::string& path, const RunRecord& r) {
 }
 
 void checkStatus(const std::string& path, const RunStatusInfo& s) {
-  static const std::set<std::string> integrators = {"cvode-bdf", "cvode-adams", "rkg"};
-  if (!integrators.count(s.integrator))
-    throw OutputError(path, "", "integrator '" + s.integrator + "' is not cvode-bdf, cvode-adams or rkg");
+  // A built-in name (arkode:TABLE with a known table) or one registered with the sim layer.
+  const std::vector<std::string> names = integratorNames();
+  const std::string arkode = "arkode:";
+  const bool known = s.integrator.rfind(arkode, 0) == 0 ? findArkodeTable(s.integrator.substr(arkode.size())) != nullptr
+                                                        : std::find(names.begin(), names.end(), s.integrator) != names.end();
+  if (!known) throw OutputError(path, "", "integrator '" + s.integrator + "' is not one of " + join(names, ", "));
   if (!s.ok && s.message.empty()) throw OutputError(path, "", "a failed run needs a status message");
   if (s.message.find('\n') != std::string::npos) throw OutputError(path, "", "status message is not one line");
 }
@@ -259,52 +262,6 @@ void writeDiagnostics(H5Writer& w, const RunRecord& r) {
 }
 
 }  // namespace
-
-RunRecorder::RunRecorder(RunNames names, RunEvalFn eval, RunEigenFn eigen, double eigen_dt)
-    : eval_(std::move(eval)), eigen_(std::move(eigen)) {
-  if (names.state_units.size() != names.state_names.size() || names.output_units.size() != names.output_names.size())
-    throw std::invalid_argument("run recorder: names and units differ in number");
-  if (!eval_) throw std::invalid_argument("run recorder: no evaluation function");
-  if (!(eigen_dt >= 0) || !std::isfinite(eigen_dt))
-    throw std::invalid_argument("run recorder: eigen_dt must be finite and >= 0");
-  if (eigen_dt > 0 && !eigen_) throw std::invalid_argument("run recorder: eigen_dt > 0 needs an eigenvalue function");
-  rec_.names = std::move(names);
-  rec_.eigen_dt = eigen_dt;
-}
-
-void RunRecorder::sample(double t, const Eigen::VectorXd& y, int mode, bool is_event_sample) {
-  const auto ns = static_cast<Eigen::Index>(rec_.names.state_names.size());
-  const auto no = static_cast<Eigen::Index>(rec_.names.output_names.size());
-  const bool first = rec_.t.empty();
-  if (!first && t < rec_.t.back())
-    throw std::invalid_argument("run recorder: sample time " + std::to_string(t) + " before the previous one");
-  if (y.size() != ns) throw std::invalid_argument("run recorder: state of size " + std::to_string(y.size()));
-  Eigen::VectorXd ydot(ns), out(no);
-  eval_(t, y, mode, ydot, out);
-  if (ydot.size() != ns || out.size() != no)
-    throw std::invalid_argument("run recorder: evaluation returned vectors of the wrong size");
-  rec_.t.push_back(t);
-  rec_.y.push_back(y);
-  rec_.ydot.push_back(std::move(ydot));
-  rec_.outputs.push_back(std::move(out));
-  rec_.mode.push_back(mode);
-  rec_.is_event.push_back(is_event_sample ? 1 : 0);
-  if (rec_.eigen_dt <= 0) return;
-  if (first) t_first_ = t_eig_next_ = t;
-  // Grid times computed by the integrators as t0 + k dt may differ from ours by rounding.
-  const double fuzz = 1e-9 * rec_.eigen_dt;
-  if (t < t_eig_next_ - fuzz) return;
-  rec_.eigen.push_back({t, eigen_(t, y, mode)});
-  t_eig_next_ = t_first_ + (std::floor((t - t_first_ + fuzz) / rec_.eigen_dt) + 1) * rec_.eigen_dt;
-}
-
-RkgSampleFn RunRecorder::rkgSampleFn() {
-  return [this](double t, const Eigen::VectorXd& y, int mode, bool is_event) { sample(t, y, mode, is_event); };
-}
-
-RkgEventFn RunRecorder::rkgEventFn() {
-  return [this](const EventRecord& e) { event(e); };
-}
 
 double stiffnessRatio(const Eigen::VectorXcd& lambda) {
   if (lambda.size() == 0) return 0.0;

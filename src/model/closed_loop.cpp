@@ -372,7 +372,7 @@ Vec9 ClosedLoopVehicle::accelerations(const Vec9& q, const Vec9& qd, double beta
 // The whole closed loop at (t, y). Every step is affine in y; with a.tangent the constant parts
 // (wind, stop angle, aero offset) vanish, so the same code yields the Jacobian's columns.
 void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, const Affine& a, Signals& s,
-                                 double* ydot) {
+                                 double* ydot, MassRequest* mass) {
   updateCoefficients(t);
   const Section2& c = c_;
   const Gains g = gainsAt(t);
@@ -407,7 +407,12 @@ void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, con
   s.beta_A = control_.actuator ? actuator_.output(y + lay_.actuator, s.beta_c) : s.beta_c;
 
   const RigidAero aero = rigidAero(t, s.alpha, a);
-  s.qdd = accelerations(q, qd, s.beta_A, s.alpha, aero, mode, a.beta_max);
+  if (mass) {
+    mass->sys = assembleMassSystem(c_, q, qd, s.beta_A, s.alpha, aero, mode, a.beta_max);
+    s.qdd = mass->qdd;
+  } else {
+    s.qdd = accelerations(q, qd, s.beta_A, s.alpha, aero, mode, a.beta_max);
+  }
   const Sensors sens = sensorSignals(c, q, qd, s.qdd, s.alpha);
   s.accel = sens.accel, s.bm = sens.bending_moment;
   if (!one && control_.option2_printed_form) s.beta_c += g.g3 * qd(kY) + g.g4 * s.qdd(kY);  // E8 as printed
@@ -455,6 +460,31 @@ void ClosedLoopVehicle::jacobian(double t, const double* y, Eigen::MatrixXd& J) 
   }
 }
 
+void ClosedLoopVehicle::massMatrix(double t, Eigen::MatrixXd& M) {
+  M = Eigen::MatrixXd::Identity(n_, n_);
+  // The q'' coefficients of the other rows: the tangent map at y = 0 with q'' = e_k.
+  Affine a;
+  a.tangent = true;
+  MassRequest req;
+  Signals s;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n_);
+  Eigen::VectorXd col(n_);
+  const int rest = n_ - 2 * kDof;
+  for (int k = 0; k < kDof; ++k) {
+    req.qdd = Vec9::Unit(k);
+    evaluate(t, zero.data(), gimbal_, a, s, col.data(), &req);
+    M.block(2 * kDof, kDof + k, rest, 1) = -col.tail(rest);
+  }
+  M.block<kDof, kDof>(kDof, kDof) = req.sys.M;
+}
+
+void ClosedLoopVehicle::forcing(double t, const double* y, double* F) {
+  MassRequest req;
+  Signals s;
+  evaluate(t, y, gimbal_, realAffine(t), s, F, &req);
+  for (int i = 0; i < kDof; ++i) F[kDof + i] = req.sys.f(i);
+}
+
 Outputs ClosedLoopVehicle::outputs(double t, const double* y) {
   Signals s;
   evaluate(t, y, gimbal_, realAffine(t), s, nullptr);
@@ -499,16 +529,29 @@ namespace {
 bool stopEvents(const StopConfig& s) { return s.enabled && s.rule == StopEquations::Event; }
 }  // namespace
 
-int ClosedLoopVehicle::numWitnesses() const {
-  const int stop = !stopEvents(stop_) ? 0 : (gimbal_ == GimbalMode::Free ? 2 : 1);
-  return stop + (aero_.nonlinear ? 1 : 0);
+const ClosedLoopVehicle::Witness& ClosedLoopVehicle::WitnessSet::at(int i) const {
+  if (i < 0 || i >= n) throw std::out_of_range("closed loop: witness index " + std::to_string(i));
+  return w[static_cast<std::size_t>(i)];
 }
 
-int ClosedLoopVehicle::witnessDirection(int i) const {
-  const int stop = numWitnesses() - (aero_.nonlinear ? 1 : 0);
-  if (i >= stop) return aero_table_active_ ? -1 : +1;
-  if (gimbal_ == GimbalMode::Free) return i == 0 ? +1 : -1;
-  return -1;
+// Free: the two stops (rising through +beta_max, falling through -beta_max); held: the release
+// (s beta''_free + eps falls through 0); nonlinear aero: |alpha| through the switch angle.
+ClosedLoopVehicle::WitnessSet ClosedLoopVehicle::activeWitnesses() const {
+  WitnessSet set;
+  auto add = [&set](WitnessKind k, const char* name, int dir) { set.w[static_cast<std::size_t>(set.n++)] = {k, name, dir}; };
+  if (stopEvents(stop_)) {
+    if (gimbal_ == GimbalMode::Free) {
+      add(WitnessKind::StopPos, "stop_pos", +1);
+      add(WitnessKind::StopNeg, "stop_neg", -1);
+    } else {
+      add(WitnessKind::Release, "release", -1);
+    }
+  }
+  if (aero_.nonlinear) {
+    if (aero_table_active_) add(WitnessKind::Aero, "aero_down", -1);
+    else add(WitnessKind::Aero, "aero_up", +1);
+  }
+  return set;
 }
 
 double ClosedLoopVehicle::absAlpha(double t, const double* y) {
@@ -518,17 +561,21 @@ double ClosedLoopVehicle::absAlpha(double t, const double* y) {
 }
 
 void ClosedLoopVehicle::witnesses(double t, const double* y, double* g) {
-  int n = 0;
-  if (stopEvents(stop_)) {
-    if (gimbal_ == GimbalMode::Free) {
-      g[n++] = y[kBeta] - stop_.beta_max;
-      g[n++] = y[kBeta] + stop_.beta_max;
-    } else {
-      const int s = stopSide(gimbal_);
-      g[n++] = s * freeGimbalAcceleration(t, y, s) + stop_.release_eps;
+  const WitnessSet set = activeWitnesses();
+  for (int i = 0; i < set.n; ++i) {
+    switch (set.at(i).kind) {
+      case WitnessKind::StopPos: g[i] = y[kBeta] - stop_.beta_max; break;
+      case WitnessKind::StopNeg: g[i] = y[kBeta] + stop_.beta_max; break;
+      case WitnessKind::Release: {
+        const int s = stopSide(gimbal_);
+        g[i] = s * freeGimbalAcceleration(t, y, s) + stop_.release_eps;
+        break;
+      }
+      case WitnessKind::Aero:
+        g[i] = absAlpha(t, y) - (aero_table_active_ ? aero_.alpha_down : aero_.alpha_up);
+        break;
     }
   }
-  if (aero_.nonlinear) g[n] = absAlpha(t, y) - (aero_table_active_ ? aero_.alpha_down : aero_.alpha_up);
 }
 
 void ClosedLoopVehicle::contact(double t, Eigen::VectorXd& y, int s, EventRecord& ev) {
@@ -557,18 +604,18 @@ void ClosedLoopVehicle::release(double t, Eigen::VectorXd& y, EventRecord& ev) {
 }
 
 bool ClosedLoopVehicle::handleWitness(double t, Eigen::VectorXd& y, int i, int direction, EventRecord& ev) {
-  if (i < 0 || i >= numWitnesses()) throw std::out_of_range("closed loop: witness index " + std::to_string(i));
-  if (direction != 0 && direction != witnessDirection(i)) return false;
-  ev.t = t, ev.witness = i, ev.direction = direction, ev.mode_before = mode(), ev.y_before = y;
-  const int stop = numWitnesses() - (aero_.nonlinear ? 1 : 0);
-  if (i >= stop) {
-    aero_table_active_ = !aero_table_active_;
-    ev.kind = "aero_switch";
-    ev.detail = absAlpha(t, y.data());
-  } else if (gimbal_ == GimbalMode::Free) {
-    contact(t, y, i == 0 ? +1 : -1, ev);
-  } else {
-    release(t, y, ev);
+  const Witness w = activeWitnesses().at(i);
+  if (direction != 0 && direction != w.direction) return false;
+  ev.t = t, ev.witness = i, ev.witness_name = w.name, ev.direction = direction, ev.mode_before = mode(), ev.y_before = y;
+  switch (w.kind) {
+    case WitnessKind::Aero:
+      aero_table_active_ = !aero_table_active_;
+      ev.kind = "aero_switch";
+      ev.detail = absAlpha(t, y.data());
+      break;
+    case WitnessKind::StopPos: contact(t, y, +1, ev); break;
+    case WitnessKind::StopNeg: contact(t, y, -1, ev); break;
+    case WitnessKind::Release: release(t, y, ev); break;
   }
   ev.mode_after = mode(), ev.y_after = y;
   return true;

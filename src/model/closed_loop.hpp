@@ -16,6 +16,7 @@
 // aero regime active), so it equals the GimbalMode value whenever the aero is linear.
 //
 // Not thread-safe: the interpolated coefficients of the last time are cached.
+#include <array>
 #include <functional>
 #include <limits>
 #include <string>
@@ -25,6 +26,7 @@
 #include "model/filters.hpp"
 #include "model/gain_schedule.hpp"
 #include "model/hybrid_system.hpp"
+#include "model/mass_matrix.hpp"
 #include "model/table.hpp"
 
 namespace lvsim {
@@ -141,7 +143,7 @@ struct Linearization {
   double stiffness_ratio = 0;       // max |Re| / min |Re| over eigenvalues with Re < -1e-9 max|lambda| (drops the drift zeros)
 };
 
-class ClosedLoopVehicle : public HybridOde {
+class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
  public:
   // Throws std::invalid_argument on inconsistent configuration (missing aero table, negative eps,
   // printed Option 2 form without actuator (an algebraic loop), tables mode without cascade tables).
@@ -153,9 +155,10 @@ class ClosedLoopVehicle : public HybridOde {
   bool hasJacobian() const override { return true; }
   void jacobian(double t, const double* y, Eigen::MatrixXd& J) override;
 
-  int numWitnesses() const override;
+  int numWitnesses() const override { return activeWitnesses().n; }
   void witnesses(double t, const double* y, double* g) override;
-  int witnessDirection(int i) const override;
+  int witnessDirection(int i) const override { return activeWitnesses().at(i).direction; }
+  std::string witnessName(int i) const override { return activeWitnesses().at(i).name; }
   bool handleWitness(double t, Eigen::VectorXd& y, int i, int direction, EventRecord& ev) override;
   bool checkModeExit(double t, Eigen::VectorXd& y, EventRecord& ev) override;
   bool postStep(double t, Eigen::VectorXd& y) override;
@@ -168,6 +171,13 @@ class ClosedLoopVehicle : public HybridOde {
 
   std::vector<double> breakpoints(double t0, double t1) const override;
   std::vector<std::string> stateNames() const override;
+
+  // Mass-matrix form (ARKODE): M = I except the mechanical block M_9(t) of assembleMassSystem on
+  // the q'' rows and, on the rows of the filters fed by q'' (the accelerometer; the printed
+  // Option 2 form), minus their q'' coefficients; F = the same rows without any q'' term.
+  MassMatrixForm* massMatrixForm() override { return this; }
+  void massMatrix(double t, Eigen::MatrixXd& M) override;
+  void forcing(double t, const double* y, double* F) override;
   std::vector<std::string> stateUnits() const;
 
   // First index of each block in y (-1 if absent).
@@ -196,12 +206,32 @@ class ClosedLoopVehicle : public HybridOde {
     bool tangent = false;
     double alpha_w = 0, beta_max = 0, dAero_Y = 0, dAero_phi = 0;
   };
+  // Mass-matrix assembly instead of the solve: q'' is given (not solved for) and the assembled
+  // mechanical system is returned.
+  struct MassRequest {
+    Vec9 qdd = Vec9::Zero();
+    MassSystem sys;
+  };
+  // The witness functions of the current mode as named objects with their direction.
+  enum class WitnessKind { StopPos, StopNeg, Release, Aero };
+  struct Witness {
+    WitnessKind kind;
+    const char* name;
+    int direction;
+  };
+  struct WitnessSet {
+    std::array<Witness, 3> w;
+    int n = 0;
+    const Witness& at(int i) const;
+  };
+  WitnessSet activeWitnesses() const;
   void updateCoefficients(double t);
   Affine realAffine(double t) const;
   RigidAero rigidAero(double t, double alpha, const Affine& a) const;
   Vec9 accelerations(const Vec9& q, const Vec9& qd, double beta_A, double alpha, const RigidAero& aero,
                      GimbalMode mode, double beta_max);
-  void evaluate(double t, const double* y, GimbalMode mode, const Affine& a, Signals& s, double* ydot);
+  void evaluate(double t, const double* y, GimbalMode mode, const Affine& a, Signals& s, double* ydot,
+                MassRequest* mass = nullptr);
   void contact(double t, Eigen::VectorXd& y, int s, EventRecord& ev);
   void release(double t, Eigen::VectorXd& y, EventRecord& ev);
   double absAlpha(double t, const double* y);

@@ -13,11 +13,14 @@ struct EventRecord {
   double t = 0;
   std::string kind;          // e.g. "stick_pos", "graze", "release", "aero_switch", "breakpoint"
   int witness = -1;          // index of the witness function that fired (-1: none, e.g. a time event)
+  std::string witness_name;  // its name (HybridOde::witnessName; empty: none)
   int direction = 0;         // sign of the crossing (+1 rising, -1 falling)
   int mode_before = 0, mode_after = 0;
   Eigen::VectorXd y_before, y_after;
   double detail = 0;         // kind-specific value (e.g. the free gimbal acceleration at contact)
 };
+
+class MassMatrixForm;
 
 class HybridOde {
  public:
@@ -41,6 +44,8 @@ class HybridOde {
   virtual int numWitnesses() const { return 0; }
   virtual void witnesses(double /*t*/, const double* /*y*/, double* /*g*/) {}
   virtual int witnessDirection(int /*i*/) const { return 0; }
+  // Name of witness i of the current mode (event records, failure reports).
+  virtual std::string witnessName(int i) const { return "g" + std::to_string(i); }
   // Applies the reset and mode switch of witness i located at t (y is updated in place). Returns
   // false if the crossing causes no event (the integrator then just continues).
   virtual bool handleWitness(double /*t*/, Eigen::VectorXd& /*y*/, int /*i*/, int /*direction*/,
@@ -68,6 +73,19 @@ class HybridOde {
 
   // Names and units of the state components (for failure reports and output files).
   virtual std::vector<std::string> stateNames() const = 0;
+
+  // The same equations as a mass-matrix system (below), if the model can assemble one.
+  virtual MassMatrixForm* massMatrixForm() { return nullptr; }
+};
+
+// The current mode's equations assembled as M(t) y' = F(t, y), the form ARKODE solves natively
+// (no solve inside the right-hand side). M depends on t and the mode only, never on y; in exact
+// arithmetic M(t) rhs(t, y) = F(t, y). Same smoothness and breakpoint rules as HybridOde::rhs.
+class MassMatrixForm {
+ public:
+  virtual ~MassMatrixForm() = default;
+  virtual void massMatrix(double t, Eigen::MatrixXd& M) = 0;         // n x n
+  virtual void forcing(double t, const double* y, double* F) = 0;    // n entries
 };
 
 }  // namespace lvsim

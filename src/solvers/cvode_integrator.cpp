@@ -20,20 +20,6 @@ namespace lvsim {
 
 namespace {
 
-std::string failureMessage(const std::string& flag, double t,
-                           const std::vector<WeightedError>& worst, const std::string& detail) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "integration failed at t = " << t << " s: " << flag;
-  if (!detail.empty()) os << ": " << detail;
-  if (!worst.empty()) {
-    os.precision(3);
-    os << "; largest weighted local errors:";
-    for (const auto& w : worst) os << ' ' << w.name << '=' << w.value;
-  }
-  return os.str();
-}
-
 bool allFinite(const double* v, int n) {
   return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
 }
@@ -46,23 +32,6 @@ void check(int flag, const char* call) {
 }
 
 }  // namespace
-
-SolverFailure::SolverFailure(std::string flag, double t, std::vector<WeightedError> worst,
-                             std::string detail)
-    : std::runtime_error(failureMessage(flag, t, worst, detail)),
-      flag_(std::move(flag)),
-      t_(t),
-      worst_(std::move(worst)),
-      detail_(std::move(detail)) {}
-
-const char* toString(BreakpointPolicy p) {
-  switch (p) {
-    case BreakpointPolicy::ignore: return "ignore";
-    case BreakpointPolicy::stop: return "stop";
-    case BreakpointPolicy::reinit: return "reinit";
-  }
-  return "?";
-}
 
 void validateOptions(const CvodeOptions& o, const HybridOde& model) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("CVODE options: " + what); };

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "model/hybrid_system.hpp"
+#include "solvers/adaptive_stepper.hpp"
+#include "solvers/solver_failure.hpp"
 #include "solvers/solver_stats.hpp"
 
 namespace lvsim {
@@ -17,8 +19,6 @@ namespace lvsim {
 enum class CvodeMethod { bdf, adams };
 enum class LinearSolverKind { dense, klu };
 enum class JacobianKind { analytic, dq };
-// What the hybrid driver does at the model's known time discontinuities.
-enum class BreakpointPolicy { ignore, stop, reinit };
 
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::bdf;
@@ -40,30 +40,6 @@ struct CvodeOptions {
 
 // Throws std::invalid_argument naming the offending option.
 void validateOptions(const CvodeOptions& opt, const HybridOde& model);
-const char* toString(BreakpointPolicy p);
-
-struct WeightedError {
-  std::string name;  // state name from HybridOde::stateNames()
-  double value;      // |error weight * estimated local error|; > 1 fails the error test
-};
-
-// Any integration failure: CVODE flag name (CV_CONV_FAILURE ...) or a driver flag ("chattering",
-// "CV_TOO_MUCH_WORK" from max_steps), the time reached, the components with the largest weighted
-// local error (Cantera getErrorInfo), and a detail (the model's exception message if it threw).
-class SolverFailure : public std::runtime_error {
- public:
-  SolverFailure(std::string flag, double t, std::vector<WeightedError> worst, std::string detail);
-  const std::string& flag() const { return flag_; }
-  double t() const { return t_; }
-  const std::vector<WeightedError>& worst() const { return worst_; }
-  const std::string& detail() const { return detail_; }
-
- private:
-  std::string flag_;
-  double t_;
-  std::vector<WeightedError> worst_;
-  std::string detail_;
-};
 
 enum class CvodeReturn { step, tstop, root };
 

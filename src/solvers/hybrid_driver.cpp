@@ -1,14 +1,23 @@
 #include "solvers/hybrid_driver.hpp"
 
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <memory>
-#include <sstream>
 
 namespace lvsim {
 
-namespace {
+const char* toString(BreakpointPolicy p) {
+  switch (p) {
+    case BreakpointPolicy::ignore: return "ignore";
+    case BreakpointPolicy::stop: return "stop";
+    case BreakpointPolicy::reinit: return "reinit";
+  }
+  return "?";
+}
+
+EventGuard guardOf(const DriverOptions& d) {
+  return {d.max_switches_per_instant, d.chatter_max_events, d.chatter_window};
+}
 
 void validateDriver(const DriverOptions& d) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("driver options: " + what); };
@@ -16,11 +25,10 @@ void validateDriver(const DriverOptions& d) {
     bad("need finite t0 < t_final");
   }
   if (!std::isfinite(d.dt_out)) bad("dt_out must be finite");
-  if (d.chatter_max_events < 1 || !(d.chatter_window > 0)) {
-    bad("chatter_max_events must be >= 1 and chatter_window > 0");
-  }
-  if (d.max_switches_per_instant < 1) bad("max_switches_per_instant must be >= 1");
+  validateGuard(guardOf(d));
 }
+
+namespace {
 
 // Output times: t0, t0 + k dt_out (computed, not accumulated), t_final.
 std::vector<double> outputTimes(const DriverOptions& d) {
@@ -36,16 +44,50 @@ std::vector<double> outputTimes(const DriverOptions& d) {
   return out;
 }
 
+// CVODE behind the driver's stepper interface (CvodeIntegrator itself stays a plain wrapper).
+class CvodeStepper : public AdaptiveStepper {
+ public:
+  CvodeStepper(HybridOde& model, const CvodeOptions& opt, double t0, const Eigen::VectorXd& y0)
+      : c_(model, opt, t0, y0) {}
+  void reinit(double t, const Eigen::VectorXd& y) override { c_.reinit(t, y); }
+  void setStopTime(double tstop) override { c_.setStopTime(tstop); }
+  StepReturn step(double tout, double& t, Eigen::VectorXd& y) override {
+    switch (c_.step(tout, t, y)) {
+      case CvodeReturn::root: return StepReturn::root;
+      case CvodeReturn::tstop: return StepReturn::tstop;
+      case CvodeReturn::step: break;
+    }
+    return StepReturn::step;
+  }
+  void checkWork() const override { c_.checkWork(); }
+  void resetWorkCounter() override { c_.resetWorkCounter(); }
+  void interpolate(double t, Eigen::VectorXd& y) const override { c_.interpolate(t, y); }
+  std::vector<int> rootsFound() const override { return c_.rootsFound(); }
+  long numSteps() const override { return c_.numSteps(); }
+  double currentTime() const override { return c_.currentTime(); }
+  double lastStep() const override { return c_.lastStep(); }
+  StatMap segmentStats() const override { return c_.segmentStats(); }
+  SolverFailure failure(const std::string& flag, const std::string& detail, double t) const override {
+    return c_.failure(flag, detail, t);
+  }
+
+ private:
+  CvodeIntegrator c_;
+};
+
 class Run {
  public:
-  Run(HybridOde& model, const CvodeOptions& opt, const DriverOptions& drv, Observer* obs)
-      : model_(model), opt_(opt), drv_(drv), obs_(obs), out_(outputTimes(drv)) {}
+  Run(HybridOde& model, const StepperFactory& make, BreakpointPolicy bp, const DriverOptions& drv, Observer* obs)
+      : model_(model), make_(make), bp_(bp), drv_(drv), obs_(obs), out_(outputTimes(drv)),
+        core_(model, guardOf(drv), [this](double t, const std::string& f, const std::string& d) {
+          return fail(t, f, d);
+        }) {}
 
   HybridResult go(const Eigen::VectorXd& y0);
 
  private:
-  // Time fuzz near an event (CVODE's root tolerance 100 U (|t| + |h|)): output times closer than
-  // this to an event are merged into its samples (the CV_TOO_CLOSE pitfall).
+  // Time fuzz near an event (the root tolerance 100 U (|t| + |h|) of CVODE and ARKODE): output
+  // times closer than this to an event are merged into its samples (the CV_TOO_CLOSE pitfall).
   double fuzz(double t) const {
     const double h = integ_ ? std::abs(integ_->lastStep()) : 0.0;
     return 100 * std::numeric_limits<double>::epsilon() * (std::abs(t) + h);
@@ -55,9 +97,8 @@ class Run {
   void emitGridBefore(double t);
   void skipGridNear(double t);
   void reportStep();
-  std::vector<EventRecord> settle(double t, Eigen::VectorXd& y);
-  void publish(double t, const Eigen::VectorXd& y_pre, int mode_pre,
-               const std::vector<EventRecord>& evs, const Eigen::VectorXd& y_post);
+  void publish(double t, const Eigen::VectorXd& y_pre, int mode_pre, const std::vector<EventRecord>& evs,
+               const Eigen::VectorXd& y_post);
   void record(const EventRecord& ev);
   bool handleRoot(double t, const Eigen::VectorXd& y_root);
   void atStopTime(double t, const Eigen::VectorXd& y_stop);
@@ -66,19 +107,20 @@ class Run {
   SolverFailure fail(double t, const std::string& flag, const std::string& detail) const;
 
   HybridOde& model_;
-  const CvodeOptions& opt_;
+  const StepperFactory& make_;
+  BreakpointPolicy bp_;
   const DriverOptions& drv_;
   Observer* obs_;
   std::vector<double> out_;
   size_t next_out_ = 0;
   std::vector<double> stops_;  // breakpoints (unless ignored), then t_final
   size_t next_stop_ = 0;
-  std::unique_ptr<CvodeIntegrator> integ_;
+  std::unique_ptr<AdaptiveStepper> integ_;
+  EventCore core_;
   bool segment_open_ = false, done_ = false;
   long last_nst_ = 0;
   double t_cur_ = 0, t_last_sample_ = -std::numeric_limits<double>::infinity();
   Eigen::VectorXd y_cur_;
-  std::deque<double> recent_events_;
   HybridResult res_;
 };
 
@@ -130,14 +172,15 @@ void Run::reportStep() {
   last_nst_ = nst;
   if (!obs_) return;
   const StatMap seg = integ_->segmentStats();
-  auto cum = [&](const char* k) {
-    auto it = res_.stats.total.find(k);
-    return static_cast<long>(seg.at(k) + (it == res_.stats.total.end() ? 0.0 : it->second));
+  auto value = [](const StatMap& m, const char* k) {
+    auto it = m.find(k);
+    return it == m.end() ? 0.0 : it->second;
   };
+  auto cum = [&](const char* k) { return static_cast<long>(value(seg, k) + value(res_.stats.total, k)); };
   StepInfo s;
   s.t = integ_->currentTime();
-  s.h = seg.at("last_step");
-  s.order = static_cast<int>(seg.at("last_order"));
+  s.h = value(seg, "last_step");
+  s.order = static_cast<int>(value(seg, "last_order"));
   s.mode = model_.mode();
   s.segment = static_cast<int>(res_.stats.segments.size());
   s.steps = cum("steps");
@@ -149,49 +192,15 @@ void Run::reportStep() {
   obs_->step(s);
 }
 
-// The mode-exit re-check after a switch (SciML #3222): chained switches at one instant, bounded.
-std::vector<EventRecord> Run::settle(double t, Eigen::VectorXd& y) {
-  std::vector<EventRecord> evs;
-  for (;;) {
-    EventRecord ev;
-    const Eigen::VectorXd y_before = y;
-    const int mode_before = model_.mode();
-    if (!model_.checkModeExit(t, y, ev)) return evs;
-    if (static_cast<int>(evs.size()) >= drv_.max_switches_per_instant) {
-      std::ostringstream os;
-      os << "chattering: more than " << drv_.max_switches_per_instant
-         << " mode switches at one instant (last: " << ev.kind << ", mode " << mode_before << " -> "
-         << model_.mode() << ")";
-      throw fail(t, "chattering", os.str());
-    }
-    ev.t = t;
-    ev.witness = -1;
-    ev.direction = 0;
-    ev.mode_before = mode_before;
-    ev.mode_after = model_.mode();
-    ev.y_before = y_before;
-    ev.y_after = y;
-    evs.push_back(ev);
-  }
-}
-
 void Run::record(const EventRecord& ev) {
   res_.events.push_back(ev);
   if (obs_) obs_->event(ev);
-  if (ev.kind == "breakpoint") return;
-  recent_events_.push_back(ev.t);
-  while (recent_events_.front() < ev.t - drv_.chatter_window) recent_events_.pop_front();
-  if (static_cast<int>(recent_events_.size()) > drv_.chatter_max_events) {
-    std::ostringstream os;
-    os << "chattering: " << recent_events_.size() << " state events within " << drv_.chatter_window
-       << " s (limit " << drv_.chatter_max_events << "; last: " << ev.kind << ")";
-    throw fail(ev.t, "chattering", os.str());
-  }
+  core_.count(ev);
 }
 
 // Pre-event sample (old mode), the events, post-event sample (new mode), all at t.
-void Run::publish(double t, const Eigen::VectorXd& y_pre, int mode_pre,
-                  const std::vector<EventRecord>& evs, const Eigen::VectorXd& y_post) {
+void Run::publish(double t, const Eigen::VectorXd& y_pre, int mode_pre, const std::vector<EventRecord>& evs,
+                  const Eigen::VectorXd& y_post) {
   emit(t, y_pre, mode_pre, true);
   for (const auto& ev : evs) record(ev);
   emit(t, y_post, model_.mode(), true);
@@ -203,24 +212,15 @@ bool Run::handleRoot(double t, const Eigen::VectorXd& y_root) {
   const int mode_before = model_.mode();
   for (int i = 0; i < static_cast<int>(found.size()); ++i) {
     if (found[i] == 0) continue;
-    EventRecord ev;
     Eigen::VectorXd y = y_root;
-    if (!model_.handleWitness(t, y, i, found[i], ev)) continue;
-    ev.t = t;
-    ev.witness = i;
-    ev.direction = found[i];
-    ev.mode_before = mode_before;
-    ev.mode_after = model_.mode();
-    ev.y_before = y_root;
-    ev.y_after = y;
-    std::vector<EventRecord> evs{ev};
-    for (auto& e : settle(t, y)) evs.push_back(e);
+    const std::vector<EventRecord> evs = core_.crossing(t, y, i, found[i]);
+    if (evs.empty()) continue;
     skipGridNear(t);
     publish(t, y_root, mode_before, evs, y);
     restart(t, y);
     return true;
   }
-  return false;  // the crossing causes no event: CVODE just continues
+  return false;  // the crossing causes no event: the integrator just continues
 }
 
 void Run::atStopTime(double t, const Eigen::VectorXd& y_stop) {
@@ -241,14 +241,14 @@ void Run::atStopTime(double t, const Eigen::VectorXd& y_stop) {
   Eigen::VectorXd y = y_stop;
   const int mode_before = model_.mode();
   std::vector<EventRecord> evs{bp};
-  for (auto& e : settle(t, y)) evs.push_back(e);
+  for (auto& e : core_.settle(t, y)) evs.push_back(e);
   if (evs.size() == 1) {
     emit(t, y_stop, mode_before, false);
     record(bp);
   } else {
     publish(t, y_stop, mode_before, evs, y);
   }
-  if (opt_.breakpoints == BreakpointPolicy::reinit || evs.size() > 1) {
+  if (bp_ == BreakpointPolicy::reinit || evs.size() > 1) {
     restart(t, y);
   } else {
     integ_->setStopTime(stops_[next_stop_]);
@@ -280,7 +280,7 @@ void Run::closeSegment() {
 
 HybridResult Run::go(const Eigen::VectorXd& y0) {
   const double t0 = drv_.t0;
-  if (opt_.breakpoints != BreakpointPolicy::ignore) {
+  if (bp_ != BreakpointPolicy::ignore) {
     for (double b : model_.breakpoints(t0, drv_.t_final)) {
       if (b > t0 && b < drv_.t_final && (stops_.empty() || b > stops_.back())) stops_.push_back(b);
     }
@@ -291,9 +291,9 @@ HybridResult Run::go(const Eigen::VectorXd& y0) {
   try {
     Eigen::VectorXd y = y0;
     const int mode0 = model_.mode();
-    const auto evs = settle(t0, y);
+    const auto evs = core_.settle(t0, y);
     model_.beginSegment(t0);
-    integ_ = std::make_unique<CvodeIntegrator>(model_, opt_, t0, y);
+    integ_ = make_(t0, y);
     segment_open_ = true;
     integ_->setStopTime(stops_[0]);
     if (evs.empty()) {
@@ -306,18 +306,18 @@ HybridResult Run::go(const Eigen::VectorXd& y0) {
     while (!done_) {
       Eigen::VectorXd yr;
       double t = t_cur_;
-      const CvodeReturn r = integ_->step(stops_[next_stop_], t, yr);
+      const StepReturn r = integ_->step(stops_[next_stop_], t, yr);
       t_cur_ = t;
       y_cur_ = yr;
       reportStep();
       integ_->checkWork();
-      if (r == CvodeReturn::root && handleRoot(t, yr)) continue;
-      if (r == CvodeReturn::tstop) {
+      if (r == StepReturn::root && handleRoot(t, yr)) continue;
+      if (r == StepReturn::tstop) {
         atStopTime(t, yr);
         continue;
       }
       emitGridThrough(t, yr);
-      if (r == CvodeReturn::step && drv_.sample_steps && t > t_last_sample_) {
+      if (r == StepReturn::step && drv_.sample_steps && t > t_last_sample_) {
         emit(t, yr, model_.mode(), false);
       }
     }
@@ -335,15 +335,23 @@ HybridResult Run::go(const Eigen::VectorXd& y0) {
 
 }  // namespace
 
+HybridResult runHybrid(HybridOde& model, const Eigen::VectorXd& y0, const StepperFactory& make,
+                       BreakpointPolicy breakpoints, const DriverOptions& drv, Observer* observer) {
+  validateDriver(drv);
+  if (y0.size() != model.size()) {
+    throw std::invalid_argument("initial state has " + std::to_string(y0.size()) + " entries, the model has " +
+                                std::to_string(model.size()));
+  }
+  return Run(model, make, breakpoints, drv, observer).go(y0);
+}
+
 HybridResult runHybridCvode(HybridOde& model, const Eigen::VectorXd& y0, const CvodeOptions& opt,
                             const DriverOptions& drv, Observer* observer) {
   validateOptions(opt, model);
-  validateDriver(drv);
-  if (y0.size() != model.size()) {
-    throw std::invalid_argument("initial state has " + std::to_string(y0.size()) +
-                                " entries, the model has " + std::to_string(model.size()));
-  }
-  return Run(model, opt, drv, observer).go(y0);
+  const StepperFactory make = [&model, &opt](double t0, const Eigen::VectorXd& y) {
+    return std::make_unique<CvodeStepper>(model, opt, t0, y);
+  };
+  return runHybrid(model, y0, make, opt.breakpoints, drv, observer);
 }
 
 }  // namespace lvsim

@@ -1,15 +1,20 @@
 #pragma once
-// Drives a HybridOde from t0 to t_final with CVODE: output grid, per-mode witness roots with
-// reset + ReInit + immediate mode-exit re-check, breakpoints (ignore | stop | reinit), a chattering
-// guard, and per-segment statistics. Output goes through an Observer (odeint style), which every
-// integrator path (CVODE, RKG) feeds in the same way.
+// Drives a HybridOde from t0 to t_final with an adaptive integrator (CVODE, ARKODE): output grid,
+// per-mode witness roots with reset + ReInit + immediate mode-exit re-check (the shared event core,
+// hybrid_events.hpp), breakpoints (ignore | stop | reinit), a chattering guard, and per-segment
+// statistics. Output goes through an Observer (odeint style), which every integrator path (CVODE,
+// ARKODE, RKG) feeds in the same way, and every path returns a HybridResult.
 #include <Eigen/Dense>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "model/hybrid_system.hpp"
+#include "solvers/adaptive_stepper.hpp"
 #include "solvers/cvode_integrator.hpp"
+#include "solvers/hybrid_events.hpp"
 #include "solvers/solver_stats.hpp"
 
 namespace lvsim {
@@ -45,6 +50,10 @@ struct DriverOptions {
   int max_switches_per_instant = 8;
 };
 
+EventGuard guardOf(const DriverOptions& d);
+// Throws std::invalid_argument naming the bad option.
+void validateDriver(const DriverOptions& d);
+
 enum class RunStatus { ok, failed };
 
 struct HybridResult {
@@ -62,5 +71,10 @@ struct HybridResult {
 // with everything computed so far; invalid options throw std::invalid_argument.
 HybridResult runHybridCvode(HybridOde& model, const Eigen::VectorXd& y0, const CvodeOptions& opt,
                             const DriverOptions& drv, Observer* observer = nullptr);
+
+// The same driver over any adaptive stepper, created by `make` at (t0, y0) in the model's mode.
+using StepperFactory = std::function<std::unique_ptr<AdaptiveStepper>(double t0, const Eigen::VectorXd& y0)>;
+HybridResult runHybrid(HybridOde& model, const Eigen::VectorXd& y0, const StepperFactory& make,
+                       BreakpointPolicy breakpoints, const DriverOptions& drv, Observer* observer = nullptr);
 
 }  // namespace lvsim

@@ -122,16 +122,21 @@ bool crossed(double g0, double g1, int direction) {
   return direction > 0 ? rising : direction < 0 ? falling : (rising || falling);
 }
 
-// One run of the driver: the step loop, witness handling and bookkeeping.
+// One run of the driver: the step loop and the located/held crossings; the events themselves go
+// through the shared event core (hybrid_events.hpp).
 class RkgRun {
  public:
-  RkgRun(HybridOde& model, const RkgOptions& opt, const RkgSampleFn& on_sample,
-         const RkgEventFn& on_event)
-      : model_(model), opt_(opt), on_sample_(on_sample), on_event_(on_event),
-        stepper_(model.size(), opt.form),
-        f_([&model](double t, const double* y, double* yd) { model.rhs(t, y, yd); }) {}
+  RkgRun(HybridOde& model, const RkgOptions& opt, const RkgSampleFn& on_sample, const RkgEventFn& on_event)
+      : model_(model), opt_(opt), on_sample_(on_sample), on_event_(on_event), stepper_(model.size(), opt.form),
+        f_([this](double t, const double* y, double* yd) { rhs(t, y, yd); }),
+        core_(model, opt.guard, [](double t, const std::string& flag, const std::string& detail) {
+          return SolverFailure(flag, t, {}, detail);
+        }) {}
 
   StatMap run(double t0, Eigen::VectorXd& y);
+  double timeReached() const { return t_; }
+  // The statistics so far (also after a failure).
+  StatMap finish();
 
  private:
   struct Candidate {
@@ -142,6 +147,7 @@ class RkgRun {
 
   double gridTime(long n) const { return t0_ + static_cast<double>(n) * opt_.dt; }
   void checkOptions(double t0, const Eigen::VectorXd& y) const;
+  void rhs(double t, const double* y, double* ydot);
   void sample(double t, const Eigen::VectorXd& y, int mode, bool is_event) {
     // An event's after-sample already carries the state at its time: no second grid sample there
     // (readers split the trajectory at before/after pairs and expect no other repeated time).
@@ -155,9 +161,7 @@ class RkgRun {
                 const Eigen::VectorXd& q0, double g0, Eigen::VectorXd& y, Eigen::VectorXd& q);
   double stepWithEvents(double t, double target, bool on_breakpoint, Eigen::VectorXd& y);
   bool handle(double t, Eigen::VectorXd& y, int witness, int direction);
-  void settle(double t, Eigen::VectorXd& y);
-  void record(EventRecord& ev, double t, int mode_before, const Eigen::VectorXd& y_before,
-              const Eigen::VectorXd& y);
+  void publish(const std::vector<EventRecord>& evs);
   void checkFinite(double t, const Eigen::VectorXd& y) const;
 
   HybridOde& model_;
@@ -166,8 +170,11 @@ class RkgRun {
   const RkgEventFn& on_event_;
   RkgStepper stepper_;
   RkgRhs f_;
-  double t0_ = 0, min_step_ = 0;
+  EventCore core_;
+  double t0_ = 0, t_ = 0, min_step_ = 0;
   double last_event_sample_t_ = std::numeric_limits<double>::quiet_NaN();
+  std::chrono::steady_clock::time_point wall0_;
+  std::clock_t cpu0_ = 0;
   StatMap stats_;
 };
 
@@ -192,21 +199,31 @@ void RkgRun::checkOptions(double t0, const Eigen::VectorXd& y) const {
       throw std::invalid_argument("RKG: output_dt (" + num(opt_.output_dt) +
                                   ") is not a multiple of dt (" + num(opt_.dt) + ")");
   }
-  if (opt_.max_transitions_per_instant < 1 || opt_.locate_max_iter < 1 ||
-      !(opt_.locate_rtol > 0 && opt_.locate_rtol < 1))
-    throw std::invalid_argument(
-        "RKG: max_transitions_per_instant and locate_max_iter must be >= 1, locate_rtol in (0, 1)");
+  if (opt_.locate_max_iter < 1 || !(opt_.locate_rtol > 0 && opt_.locate_rtol < 1))
+    throw std::invalid_argument("RKG: locate_max_iter must be >= 1, locate_rtol in (0, 1)");
+  validateGuard(opt_.guard);
 }
 
+// A model exception is a failure of the run at t (CVODE's rhs trampoline does the same).
+void RkgRun::rhs(double t, const double* y, double* ydot) {
+  try {
+    model_.rhs(t, y, ydot);
+  } catch (const SolverFailure&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw SolverFailure("rhs_failure", t, {}, std::string("rhs threw: ") + e.what());
+  }
+}
+
+// A non-finite state is a failure at t naming the non-finite components.
 void RkgRun::checkFinite(double t, const Eigen::VectorXd& y) const {
   if (y.allFinite()) return;
   const auto names = model_.stateNames();
+  std::vector<WeightedError> bad;
   for (Eigen::Index i = 0; i < y.size(); ++i)
     if (!std::isfinite(y(i)))
-      throw std::runtime_error("RKG: state " +
-                               (i < static_cast<Eigen::Index>(names.size()) ? names[i]
-                                                                           : std::to_string(i)) +
-                               " is not finite at t = " + num(t));
+      bad.push_back({i < static_cast<Eigen::Index>(names.size()) ? names[i] : "y[" + std::to_string(i) + "]", y(i)});
+  throw SolverFailure("non_finite_state", t, bad, "RKG: state " + bad.front().name + " is not finite");
 }
 
 Eigen::VectorXd RkgRun::witnessValues(double t, const Eigen::VectorXd& y) {
@@ -268,46 +285,27 @@ double RkgRun::locate(const Candidate& c, double t, double h, const Eigen::Vecto
   return b;
 }
 
-// Fills the generic fields of an event record around the model's own.
-void RkgRun::record(EventRecord& ev, double t, int mode_before, const Eigen::VectorXd& y_before,
-                    const Eigen::VectorXd& y) {
-  ev.t = t;
-  ev.mode_before = mode_before;
-  ev.mode_after = model_.mode();
-  ev.y_before = y_before;
-  ev.y_after = y;
-  stats_["events"] += 1;
-  stepper_.resetRegister();  // the register's rounding estimate belongs to the old y
-  sample(t, y, ev.mode_after, true);
-  if (on_event_) on_event_(ev);
-}
-
-// handleWitness, then checkModeExit until it settles. Returns whether an event happened.
-bool RkgRun::handle(double t, Eigen::VectorXd& y, int witness, int direction) {
-  EventRecord ev;
-  ev.witness = witness;
-  ev.direction = direction;
-  const int mode0 = model_.mode();
-  Eigen::VectorXd y_before = y;
-  if (!model_.handleWitness(t, y, witness, direction, ev)) return false;
-  sample(t, y_before, mode0, true);
-  record(ev, t, mode0, y_before, y);
-  settle(t, y);
-  return true;
-}
-
-// checkModeExit until the mode settles; the chain of one instant is capped (Zeno guard).
-void RkgRun::settle(double t, Eigen::VectorXd& y) {
-  for (int n = 1;; ++n) {
-    EventRecord ev;
-    const int mode_before = model_.mode();
-    const Eigen::VectorXd y_before = y;
-    if (!model_.checkModeExit(t, y, ev)) return;
-    if (n >= opt_.max_transitions_per_instant)
-      throw std::runtime_error("RKG: more than " + std::to_string(opt_.max_transitions_per_instant) +
-                               " mode transitions at t = " + num(t) + " (chatter)");
-    record(ev, t, mode_before, y_before, y);
+// After-sample and record of each event of one instant (the register's rounding estimate
+// belongs to the old y, so it restarts).
+void RkgRun::publish(const std::vector<EventRecord>& evs) {
+  for (const EventRecord& ev : evs) {
+    stats_["events"] += 1;
+    stepper_.resetRegister();
+    sample(ev.t, ev.y_after, ev.mode_after, true);
+    if (on_event_) on_event_(ev);
+    core_.count(ev);
   }
+}
+
+// The crossing through the event core. Returns whether an event happened.
+bool RkgRun::handle(double t, Eigen::VectorXd& y, int witness, int direction) {
+  const int mode0 = model_.mode();
+  const Eigen::VectorXd y_before = y;
+  const std::vector<EventRecord> evs = core_.crossing(t, y, witness, direction);
+  if (evs.empty()) return false;
+  sample(t, y_before, mode0, true);
+  publish(evs);
+  return true;
 }
 
 // One step from t towards target, possibly shortened onto a located event. Returns the time
@@ -355,9 +353,9 @@ double RkgRun::stepWithEvents(double t, double target, bool on_breakpoint, Eigen
 
 StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
   checkOptions(t0, y);
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::clock_t cpu0 = std::clock();
-  t0_ = t0;
+  wall0_ = std::chrono::steady_clock::now();
+  cpu0_ = std::clock();
+  t0_ = t_ = t0;
   min_step_ = 1e-10 * opt_.dt;
   const long every = opt_.output_dt > 0 ? std::lround(opt_.output_dt / opt_.dt) : opt_.output_every;
   for (const char* key : {"steps", "rhs_evals", "events", "breakpoints", "locate_steps",
@@ -366,7 +364,7 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
   double t = t0;
   model_.beginSegment(t);
   sample(t, y, model_.mode(), false);
-  settle(t, y);  // the initial mode may already be left at t0
+  publish(core_.settle(t, y));  // the initial mode may already be left at t0
   long n = 0;  // index of the last grid point reached
   while (t < opt_.t_end) {
     double t_grid = std::min(gridTime(n + 1), opt_.t_end);
@@ -380,7 +378,7 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
       else target = t_grid = bp;  // a breakpoint within rounding of the grid replaces it
       break;
     }
-    t = stepWithEvents(t, target, on_bp, y);
+    t = t_ = stepWithEvents(t, target, on_bp, y);
     if (on_bp && t == target) {
       stats_["breakpoints"] += 1;
       model_.beginSegment(t);  // the next step starts on the new side of the discontinuity
@@ -390,12 +388,16 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
       if (n % every == 0 || t >= opt_.t_end) sample(t, y, model_.mode(), false);
     }
   }
+  return finish();
+}
+
+StatMap RkgRun::finish() {
   stats_["rhs_evals"] = static_cast<double>(stepper_.rhsEvals());
   stats_["dt"] = opt_.dt;
-  stats_["t_start"] = t0;
-  stats_["t_end"] = t;
-  stats_["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  stats_["cpu_time_s"] = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  stats_["t_start"] = t0_;
+  stats_["t_end"] = t_;
+  stats_["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+  stats_["cpu_time_s"] = static_cast<double>(std::clock() - cpu0_) / CLOCKS_PER_SEC;
   return stats_;
 }
 
@@ -405,6 +407,32 @@ StatMap runRkg(HybridOde& model, double t0, Eigen::VectorXd& y, const RkgOptions
                const RkgSampleFn& on_sample, const RkgEventFn& on_event) {
   RkgRun run(model, opt, on_sample, on_event);
   return run.run(t0, y);
+}
+
+HybridResult runHybridRkg(HybridOde& model, double t0, const Eigen::VectorXd& y0, const RkgOptions& opt,
+                          Observer* observer) {
+  HybridResult res;
+  const RkgSampleFn on_sample = [&](double t, const Eigen::VectorXd& y, int mode, bool is_event) {
+    if (observer) observer->sample(t, y, mode, is_event);
+  };
+  const RkgEventFn on_event = [&](const EventRecord& ev) {
+    res.events.push_back(ev);
+    if (observer) observer->event(ev);
+  };
+  RkgRun run(model, opt, on_sample, on_event);
+  Eigen::VectorXd y = y0;
+  try {
+    res.stats.addSegment(run.run(t0, y));
+  } catch (const SolverFailure& f) {
+    res.stats.addSegment(run.finish());
+    res.status = RunStatus::failed;
+    res.message = f.what();
+    res.failure = f;
+  }
+  res.t_end = run.timeReached();
+  res.y_end = y;  // on failure: the state where it failed
+  res.mode_end = model.mode();
+  return res;
 }
 
 }  // namespace lvsim

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "model/hybrid_system.hpp"
+#include "solvers/hybrid_driver.hpp"
+#include "solvers/hybrid_events.hpp"
 #include "solvers/solver_stats.hpp"
 
 namespace lvsim {
@@ -62,7 +64,7 @@ struct RkgOptions {
   RkgForm form = RkgForm::gill;
   int output_every = 1;       // a sample every n grid steps (t0 and t_end always) ...
   double output_dt = 0;       // ... or, if > 0, every output_dt, which must be a multiple of dt
-  int max_transitions_per_instant = 8;  // Zeno guard on handleWitness + checkModeExit chains
+  EventGuard guard;           // chattering guard (the event core shared with CVODE and ARKODE)
   double locate_rtol = 1e-12;  // located: event time to this fraction of the step
   int locate_max_iter = 200;
 };
@@ -75,8 +77,15 @@ using RkgEventFn = std::function<void(const EventRecord&)>;
 // output grid, t_end, and at each event the states just before and after (is_event_sample); a
 // grid sample at an event time follows its event samples and carries the post-event state.
 // Returns stats: steps, rhs_evals, dt, events, breakpoints, locate_steps, witness_evals,
-// post_step_changes, t_start, t_end, wall_time_s, cpu_time_s.
+// post_step_changes, t_start, t_end, wall_time_s, cpu_time_s. Invalid options throw
+// std::invalid_argument; a failure (chattering, a non-finite state, a model exception) throws
+// SolverFailure (flags "chattering", "non_finite_state", "rhs_failure").
 StatMap runRkg(HybridOde& model, double t0, Eigen::VectorXd& y, const RkgOptions& opt,
                const RkgSampleFn& on_sample = {}, const RkgEventFn& on_event = {});
+
+// The same integration returning its failures the way runHybridCvode does (status, flag, time,
+// worst components, statistics and events computed so far), through an Observer.
+HybridResult runHybridRkg(HybridOde& model, double t0, const Eigen::VectorXd& y0, const RkgOptions& opt,
+                          Observer* observer = nullptr);
 
 }  // namespace lvsim

@@ -1,0 +1,73 @@
+#include "sim/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lvsim {
+
+ReferenceTrajectory trajectoryOf(const DataProgramResult& r) {
+  std::vector<double> t, h, V, M, q, chi;
+  for (const PhysicalPoint& p : r.points) {
+    t.push_back(p.t), h.push_back(p.altitude), V.push_back(p.V), M.push_back(p.mach), q.push_back(p.q);
+    chi.push_back(p.chi_c);
+  }
+  return ReferenceTrajectory::fromColumns(t, h, V, M, q, chi);
+}
+
+namespace {
+
+// alpha_w at the Data Program nodes (V, chi_c and altitude are linear between them): knots that
+// are breakpoints anyway.
+Table1D windAngle(const WindAngleSource& wind, const DataProgramResult& r, std::string& description) {
+  if (!wind) {
+    description = "calm";
+    return Table1D({r.points.front().t}, {0.0});
+  }
+  std::vector<double> times;
+  for (const PhysicalPoint& p : r.points) times.push_back(p.t);
+  return wind(trajectoryOf(r), times, description);
+}
+
+ClosedLoopOptions modelOptions(const SimCase& c) {
+  ClosedLoopOptions opt = c.options;
+  opt.accel = AccelMethod::LU;
+  if (c.solver == SolverKind::Rkg)
+    opt.accel = c.rkg_coefficients == RkgCoefficients::Exact ? AccelMethod::CascadeExact : AccelMethod::CascadeTables;
+  return opt;
+}
+
+}  // namespace
+
+Problem buildProblem(const SimCase& c, const VehicleDescription& vehicle, const WindAngleSource& wind) {
+  Problem p;
+  try {
+    p.data = runDataProgram(vehicle, c.variant);
+  } catch (const std::domain_error& e) {
+    throw CaseError(true, "", e.what());
+  }
+  std::vector<double> times;
+  for (const Section2& sc : p.data.coefficients) times.push_back(sc.t);
+  CoefficientTable table(times, p.data.coefficients, c.interp);
+  const ClosedLoopOptions opt = modelOptions(c);
+  if (opt.accel == AccelMethod::CascadeTables) table.setCascadeTables(p.data.cascade_free, p.data.cascade_locked);
+  const Table1D alpha_w = windAngle(wind, p.data, p.wind_description);
+  try {
+    p.model = std::make_unique<ClosedLoopVehicle>(table, c.control, c.stop, c.aero, alpha_w, opt);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(false, "", e.what());
+  }
+  const std::vector<std::string> names = p.model->stateNames();
+  p.y0 = Eigen::VectorXd::Zero(p.model->size());
+  for (const auto& [name, value] : c.initial.values) {
+    auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw CaseError(false, "initial." + name, "no such state in this configuration");
+    p.y0(it - names.begin()) = value;
+  }
+  if (c.stop.enabled && std::abs(p.y0(kBeta)) > c.stop.beta_max)
+    throw CaseError(false, "initial.beta", "initial gimbal angle beyond the stop");
+  p.t0 = c.t0;
+  p.t_final = c.t_final;
+  return p;
+}
+
+}  // namespace lvsim

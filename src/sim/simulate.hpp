@@ -1,0 +1,27 @@
+#pragma once
+// One call from a built problem to a recorded run: the integrator chosen by the case (or the
+// caller's own), the driver settings from the case and the problem's span, the run recorder as the
+// observer, and the status made from the Solution. The CLI writes the outcome to a run file.
+#include <string>
+
+#include "sim/integrator.hpp"
+#include "sim/problem.hpp"
+#include "sim/run_recorder.hpp"
+#include "sim/sim_case.hpp"
+
+namespace lvsim {
+
+struct RunOutcome {
+  RunRecord record;
+  Solution solution;
+  RunStatusInfo status;
+};
+
+IntegratorSettings settingsOf(const SimCase& c);
+DriverOptions driverOf(const SimCase& c, const Problem& p);
+
+// Invalid options throw std::invalid_argument; integration failures are in the outcome's status.
+RunOutcome simulate(Problem& p, const SimCase& c);
+RunOutcome simulate(Problem& p, const SimCase& c, Integrator& integrator);
+
+}  // namespace lvsim
