@@ -165,8 +165,10 @@ TEST(Arkode, StopEventTimesMatchTheBisectionReference) {
 
 namespace {
 
-// The reference flight (configs/saturn_v_as506_case.toml) over a span through max q and the
-// wind's shear (the Data Program takes ~5 s: built once for the program).
+// The reference flight (configs/saturn_v_as506_case.toml) over 70-75 s, near max q with the wind
+// acting (the Data Program takes ~5 s: built once for the program). The span is short because the
+// four tight runs take ~3.5 s per flight second here (60-80 s measured 72 s; the full flight would
+// take ~10 min, out of the suite's budget); 60-80 s gave 3.7e-9 (DP5) and 4.0e-9 (ESDIRK5) of peak.
 class ReferenceFlight : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -186,7 +188,7 @@ class ReferenceFlight : public ::testing::Test {
     EXPECT_EQ(s.status, RunStatus::ok) << integ.name() << ": " << s.message;
     return rec;
   }
-  static constexpr double kT0 = 60.0, kT1 = 80.0;
+  static constexpr double kT0 = 70.0, kT1 = 75.0;
   static RunCase* c_;
   static Problem* p_;
 };
