@@ -75,7 +75,7 @@ bad_override "--dt: must be finite and > 0, got nan" --solver rkg --dt nan
 bad_override "--table: applies to ARKODE only" --table ARKODE_VERNER_8_5_6
 bad_override "--table: unknown ARKODE table 'ARKODE_DOPRI'" --solver arkode --table ARKODE_DOPRI
 bad_override "--method: applies to CVODE only" --solver arkode --method adams
-bad_override "--solver" --solver lsoda
+bad_override "--solver: unknown integrator 'lsoda'" --solver lsoda
 
 "$lvsim" run "$src/tests/data/case_fail.toml" -o "$tmp/fail.h5" 2> "$tmp/err"; rc=$?
 [ $rc -eq 3 ] || fail "forced failure exit code $rc (expected 3)"

@@ -38,8 +38,9 @@ double positiveFinite(const CLI::Option* opt, double v) {
 // Command-line overrides of the case file (recorded in the output's command_line and /config).
 void applyOverrides(const RunArgs& a, RunCase& c) {
   if (a.solver == "cvode") c.solver = SolverKind::Cvode;
-  if (a.solver == "arkode") c.solver = SolverKind::Arkode;
-  if (a.solver == "rkg") c.solver = SolverKind::Rkg;
+  else if (a.solver == "arkode") c.solver = SolverKind::Arkode;
+  else if (a.solver == "rkg") c.solver = SolverKind::Rkg;
+  else if (!a.solver.empty()) throw InputError("", "--solver", 0, "unknown integrator '" + a.solver + "' (cvode, arkode, rkg)");
   requireKind(c, a.method_opt, {SolverKind::Cvode}, "CVODE");
   requireKind(c, a.table_opt, {SolverKind::Arkode}, "ARKODE");
   requireKind(c, a.dt_opt, {SolverKind::Rkg}, "RKG");
@@ -98,8 +99,7 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   CLI::App* sub = app.add_subcommand("run", "Simulation: the closed-loop vehicle through a case, CVODE, ARKODE or RKG");
   sub->add_option("case", args->case_file, "case file (TOML)")->required();  // the reader reports a missing file in one line
   sub->add_option("-o,--output", args->output, "HDF5 run file")->required();
-  sub->add_option("--solver", args->solver, "override the case's solver")
-      ->check(CLI::IsMember({"cvode", "arkode", "rkg"}));
+  sub->add_option("--solver", args->solver, "override the case's solver: cvode, arkode or rkg");
   args->method_opt = sub->add_option("--method", args->method, "override the CVODE method")
                          ->check(CLI::IsMember({"bdf", "adams"}));
   args->table_opt = sub->add_option("--table", args->table, "override the ARKODE table (docs/case-format.md)");

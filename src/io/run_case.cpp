@@ -302,16 +302,16 @@ AeroConfig readAero(const TomlSection& s, RunCase& rc) {
 
 // Which integrators read which [solver] keys (a key of another integrator is an error).
 struct SolverKeys {
-  const char* owner;  // for the message: "is OWNER option"
+  const char* owner;  // for the message: "is OWNER, but ..."
   std::set<SolverKind> kinds;
   std::set<std::string> keys;
 };
 const SolverKeys kSolverKeys[] = {
-    {"a CVODE", {SolverKind::Cvode}, {"method", "max_order", "stald", "linear_solver", "jacobian"}},
-    {"a CVODE or ARKODE", {SolverKind::Cvode, SolverKind::Arkode},
+    {"a CVODE option", {SolverKind::Cvode}, {"method", "max_order", "stald", "linear_solver", "jacobian"}},
+    {"a CVODE option (and an ARKODE one)", {SolverKind::Cvode, SolverKind::Arkode},
      {"rtol", "atol", "h0", "hmin", "hmax", "max_steps", "breakpoints"}},
-    {"an ARKODE", {SolverKind::Arkode}, {"table", "fixed_step"}},
-    {"an RKG", {SolverKind::Rkg}, {"dt", "rule", "form", "coefficients"}}};
+    {"an ARKODE option", {SolverKind::Arkode}, {"table", "fixed_step"}},
+    {"an RKG option", {SolverKind::Rkg}, {"dt", "rule", "form", "coefficients"}}};
 
 // The keys CVODE and ARKODE share (tolerances, step bounds, work limit, breakpoint policy).
 template <class Options>
@@ -367,8 +367,7 @@ void readSolver(const TomlSection& s, RunCase& rc) {
     if (!group.kinds.count(rc.solver))
       for (const std::string& k : group.keys)
         if (s.has(k))
-          s.fail(k, std::string("is ") + group.owner + " option, but solver.kind = \"" + nameOf(kSolver, rc.solver) +
-                        "\"");
+          s.fail(k, std::string("is ") + group.owner + ", but solver.kind = \"" + nameOf(kSolver, rc.solver) + "\"");
   rc.options.accel = AccelMethod::LU;
   if (rc.solver == SolverKind::Cvode) rc.cvode = readCvode(s);
   if (rc.solver == SolverKind::Arkode) rc.arkode = readArkode(s);
