@@ -61,7 +61,7 @@ target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen)
 file(GLOB LVSIM_SOLVERS_SRC CONFIGURE_DEPENDS src/solvers/*.cpp)
 add_library(lvsim_solvers STATIC ${LVSIM_SOLVERS_SRC})
 target_link_libraries(lvsim_solvers PUBLIC lvsim_model
-  SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared)
 
@@ -77,14 +77,16 @@ target_include_directories(lvsim_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(lvsim_io PUBLIC lvsim_sim tomlplusplus::tomlplusplus
   ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 
+# Studies: grids of runs built from a case, compared through run files (above io).
+file(GLOB LVSIM_STUDY_SRC CONFIGURE_DEPENDS src/study/*.cpp)
+add_library(lvsim_study STATIC ${LVSIM_STUDY_SRC})
+target_link_libraries(lvsim_study PUBLIC lvsim_io)
+
 # The command-line program wires them.
 file(GLOB LVSIM_CLI_SRC CONFIGURE_DEPENDS src/cli/*.cpp)
 add_library(lvsim_cli STATIC ${LVSIM_CLI_SRC})
-target_link_libraries(lvsim_cli PUBLIC lvsim_solvers lvsim_io CLI11::CLI11)
+target_link_libraries(lvsim_cli PUBLIC lvsim_study CLI11::CLI11)
 add_dependencies(lvsim_cli lvsim_version)
-# The study runs (src/sim/study_run.cpp) call buildRun and the run recorder until the simulation
-# layer absorbs them: a temporary cycle of static libraries (CMake repeats them on the link line).
-target_link_libraries(lvsim_sim PUBLIC lvsim_cli)
 # `lvsim study` runs validation/study_report.py from the source tree for its figures and report.
 target_compile_definitions(lvsim_cli PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(lvsim src/main.cpp)

@@ -14,8 +14,8 @@
 #include <stdexcept>
 
 #include "io/errors.hpp"
-#include "io/study_file.hpp"
-#include "sim/study.hpp"
+#include "study/study_file.hpp"
+#include "study/study.hpp"
 
 using namespace lvsim;
 

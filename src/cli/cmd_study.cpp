@@ -12,9 +12,9 @@
 #include "cli/provenance.hpp"
 #include "cli/run_setup.hpp"
 #include "io/errors.hpp"
-#include "io/study_file.hpp"
+#include "study/study_file.hpp"
 #include "model/format.hpp"
-#include "sim/study_run.hpp"
+#include "study/study_run.hpp"
 
 namespace lvsim {
 

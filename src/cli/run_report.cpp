@@ -39,9 +39,8 @@ void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>
   prov["placeholders"] = lines;
 }
 
-ProgressObserver::ProgressObserver(Observer& inner, double t_final, double after)
-    : inner_(inner),
-      t_final_(t_final),
+ProgressObserver::ProgressObserver(double t_final, double after)
+    : t_final_(t_final),
       after_(after),
       tty_(isatty(STDERR_FILENO) == 1),
       enabled_(verbosity() == Verbosity::verbose || (verbosity() == Verbosity::normal && tty_)),
@@ -52,8 +51,7 @@ ProgressObserver::~ProgressObserver() {
   if (printed_ && tty_) std::cerr << "\n";
 }
 
-void ProgressObserver::sample(double t, const Eigen::VectorXd& y, int mode, bool is_event_sample) {
-  inner_.sample(t, y, mode, is_event_sample);
+void ProgressObserver::sample(double t, const Eigen::VectorXd&, int, bool) {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(now - start_).count();
@@ -64,14 +62,6 @@ void ProgressObserver::sample(double t, const Eigen::VectorXd& y, int mode, bool
   // On a terminal the line is rewritten in place; in a log (-v) each report is a line.
   std::cerr << (tty_ ? "\r" : "") << buf << (tty_ ? "" : "\n") << std::flush;
   printed_ = true;
-}
-
-RkgSampleFn ProgressObserver::rkgSampleFn() {
-  return [this](double t, const Eigen::VectorXd& y, int mode, bool is_event) { sample(t, y, mode, is_event); };
-}
-
-RkgEventFn ProgressObserver::rkgEventFn() {
-  return [this](const EventRecord& e) { event(e); };
 }
 
 }  // namespace lvsim

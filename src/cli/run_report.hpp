@@ -10,7 +10,6 @@
 #include "cli/run_setup.hpp"
 #include "io/data_output.hpp"
 #include "solvers/hybrid_driver.hpp"
-#include "solvers/rkg.hpp"
 
 namespace lvsim {
 
@@ -28,19 +27,14 @@ void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>
 
 // A progress line "lvsim run: t = 12.3 / 160 s, wall 4.2 s" on stderr, rewritten in place at most
 // once a second once the run has taken `after` wall seconds; printed when stderr is a terminal
-// (or always with -v), never with -q. Forwards everything to the observer it wraps.
+// (or always with -v), never with -q. It observes the run beside the recorder (simulate's `also`).
 class ProgressObserver : public Observer {
  public:
-  ProgressObserver(Observer& inner, double t_final, double after = 3.0);
+  explicit ProgressObserver(double t_final, double after = 3.0);
   ~ProgressObserver() override;  // ends the progress line if one was printed
   void sample(double t, const Eigen::VectorXd& y, int mode, bool is_event_sample) override;
-  void step(const StepInfo& s) override { inner_.step(s); }
-  void event(const EventRecord& e) override { inner_.event(e); }
-  RkgSampleFn rkgSampleFn();
-  RkgEventFn rkgEventFn();
 
  private:
-  Observer& inner_;
   double t_final_, after_;
   bool tty_, enabled_, printed_ = false;
   std::chrono::steady_clock::time_point start_, last_;

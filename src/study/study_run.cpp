@@ -1,4 +1,4 @@
-#include "sim/study_run.hpp"
+#include "study/study_run.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,11 +7,12 @@
 #include <limits>
 #include <stdexcept>
 
-#include "cli/run_setup.hpp"  // buildRun: moves to the simulation layer (issue 11)
+#include "io/run_case.hpp"
 #include "io/compare.hpp"
 #include "io/errors.hpp"
 #include "io/h5file.hpp"
 #include "model/format.hpp"
+#include "sim/simulate.hpp"
 
 namespace lvsim {
 
@@ -26,56 +27,6 @@ double threadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-RunRecorder makeRecorder(ClosedLoopVehicle& model) {
-  RunNames names{model.stateNames(), model.stateUnits(), model.outputNames(), model.outputUnits()};
-  // The model is evaluated in the sample's mode, then put back (the integrator owns the mode).
-  auto eval = [&model](double t, const Eigen::VectorXd& y, int mode, Eigen::VectorXd& ydot, Eigen::VectorXd& out) {
-    const int keep = model.mode();
-    model.setMode(mode);
-    ydot.resize(model.size());
-    model.rhs(t, y.data(), ydot.data());
-    out = model.outputs(t, y.data()).values();
-    model.setMode(keep);
-  };
-  return RunRecorder(names, eval);
-}
-
-void integrateCvode(RunSetup& s, RunRecorder& rec, SimulatedRun& out) {
-  const RunCase& c = s.run_case;
-  DriverOptions d = c.driver;
-  d.t0 = c.t0, d.t_final = c.t_final;
-  const HybridResult r = runHybridCvode(*s.model, s.y0, c.cvode, d, &rec);
-  out.stats = r.stats;
-  out.status.ok = r.status == RunStatus::ok;
-  out.status.message = r.message;
-  if (r.failure) {
-    out.status.failure_flag = r.failure->flag();
-    out.status.failure_time = r.failure->t();
-  }
-  out.status.integrator = c.cvode.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
-  out.status.stop_rule = "event";
-}
-
-void integrateRkg(RunSetup& s, RunRecorder& rec, SimulatedRun& out) {
-  const RunCase& c = s.run_case;
-  RkgOptions o = c.rkg;
-  o.t_end = c.t_final;
-  o.output_dt = c.driver.dt_out;
-  Eigen::VectorXd y = s.y0;
-  try {
-    out.stats.addSegment(runRkg(*s.model, c.t0, y, o, rec.rkgSampleFn(), rec.rkgEventFn()));
-  } catch (const std::invalid_argument&) {
-    throw;  // an option the study got wrong (dt that does not divide dt_out): not a result
-  } catch (const std::exception& e) {  // chattering or a non-finite state
-    out.status.ok = false;
-    out.status.message = e.what();
-    out.status.failure_flag = "rkg_failure";
-    out.status.failure_time = rec.record().t.empty() ? c.t0 : rec.record().t.back();
-  }
-  out.status.integrator = "rkg";
-  out.status.stop_rule = toString(c.rkg.rule);
 }
 
 // Per state of `names`: the largest |value| over the run file's trajectory and the last value.
@@ -118,16 +69,14 @@ RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector
 }
 
 SimulatedRun simulate(const RunCase& c, const DataProgramResult& data) {
-  RunSetup s = buildRun(c, data);
-  RunRecorder rec = makeRecorder(*s.model);
+  Problem p = buildCaseProblem(c, data);
   SimulatedRun out;
   const double cpu0 = threadCpuSeconds();
-  if (c.solver == SolverKind::Cvode) integrateCvode(s, rec, out);
-  else integrateRkg(s, rec, out);
+  RunOutcome run = simulate(p, c);
   out.cpu_s = threadCpuSeconds() - cpu0;
-  out.status.variant = c.variant == Variant::Resolved ? "resolved" : "1967-literal";
-  out.status.impact_law = c.stop.impact == ImpactLaw::Seed ? "seed" : "momentum";
-  out.record = rec.record();
+  out.record = std::move(run.record);
+  out.stats = std::move(run.solution.stats);
+  out.status = std::move(run.status);
   return out;
 }
 
@@ -149,7 +98,7 @@ ReferenceSummary prepareReference(const StudySpec& spec, const DataProgramResult
   StudyMethod first;
   first.method = CvodeMethod::adams, first.rtol = spec.reference.first_pass_rtol, first.atol = AtolPolicy::scalar;
   solve(first, {}, pass1, "reference.first_pass_rtol");
-  ref.names = buildRun(spec.base, data).model->stateNames();
+  ref.names = buildCaseProblem(spec.base, data).model->stateNames();
   std::vector<double> unused;
   readPeaksAndFinal(pass1, ref.names, ref.first_pass_peak, unused);
   solve(spec.reference.methods[0], ref.first_pass_peak, ref.file_a, "reference.a");

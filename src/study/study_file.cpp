@@ -1,4 +1,4 @@
-#include "io/study_file.hpp"
+#include "study/study_file.hpp"
 
 #include <algorithm>
 #include <cmath>

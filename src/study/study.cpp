@@ -1,4 +1,4 @@
-#include "sim/study.hpp"
+#include "study/study.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "io/data_output.hpp"  // ProvenanceAttrs
-#include "sim/study.hpp"
+#include "study/study.hpp"
 
 namespace lvsim {
 

@@ -1,8 +1,7 @@
 #pragma once
-// The runs of a study. This file is the ONE place where a study builds a model from its case
-// (buildRun, from a Data Program computed once per study) and drives an integrator (runHybridCvode,
-// runRkg) into a RunRecorder; when the simulation layer (issue 11) lands, these calls are re-pointed
-// at it. It also computes and checks the study's reference (docs/study-format.md, "Reference").
+// The runs of a study. This file is the ONE place where a study builds a problem from its case
+// (buildCaseProblem, on a Data Program computed once per study) and runs it (sim/simulate.hpp).
+// It also computes and checks the study's reference (docs/study-format.md, "Reference").
 #include <map>
 #include <string>
 #include <vector>
@@ -10,7 +9,7 @@
 #include "io/data_output.hpp"  // ProvenanceAttrs
 #include "io/run_output.hpp"   // RunRecord, RunStatusInfo
 #include "model/data_program.hpp"
-#include "sim/study.hpp"
+#include "study/study.hpp"
 
 namespace lvsim {
 
