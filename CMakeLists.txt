@@ -94,20 +94,34 @@ target_link_libraries(lvsim PRIVATE lvsim_cli)
 
 enable_testing()
 include(GoogleTest)
+# ctest labels: unit (GoogleTest programs), cli (command-level scripts), and slow for the tests that
+# run the reference vehicle's flight or many runs; the sanitizer pass leaves the slow ones out
+# (scripts/test.sh --sanitize).
+set(LVSIM_SLOW_TESTS test_trim_reference test_arkode check_study check_study_reference check_cross_validation)
+function(lvsim_label name kind out)
+  if(name IN_LIST LVSIM_SLOW_TESTS)
+    set(${out} "${kind};slow" PARENT_SCOPE)
+  else()
+    set(${out} "${kind}" PARENT_SCOPE)
+  endif()
+endfunction()
 file(GLOB LVSIM_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
 foreach(src ${LVSIM_TESTS})
   get_filename_component(name ${src} NAME_WE)
+  lvsim_label(${name} unit labels)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE lvsim_cli GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LVSIM_BINARY="$<TARGET_FILE:lvsim>")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endforeach()
 # Command-level tests (bad-input corpora, HDF5 readers) are shell/python scripts in tests/.
 file(GLOB LVSIM_SCRIPT_TESTS CONFIGURE_DEPENDS tests/check_*.sh)
 foreach(script ${LVSIM_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:lvsim> ${CMAKE_SOURCE_DIR})
+  lvsim_label(${name} cli labels)
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}")
 endforeach()
 
 if(LVSIM_FUZZ)

@@ -73,6 +73,13 @@ assert r.steps.dims == ("setting", "dt")
 ref = xr.open_dataset(sys.argv[1], group="reference", engine="h5netcdf")
 assert ref.agreement.dims == ("state",) and float(ref.agreement.max()) <= ref.attrs["resolve"] / 10
 PYEOF
+# The Python reader (python/lvsim, docs/python.md) opens the same groups on the same dimensions.
+PYTHONPATH="$SRC/python" $PY - "$W/j1/study.h5" <<'PYEOF' || fail "lvsim.open_study"
+import sys, lvsim
+s = lvsim.open_study(sys.argv[1])
+assert {"reference", "cvode", "rkg"} <= set(s), sorted(s)
+assert s["cvode"].max_rel_peak_bending.dims == ("config", "rtol") and lvsim.kind(sys.argv[1]) == "study"
+PYEOF
 
 # 4. Bad input: one line naming the key, exit 2, nothing written.
 bad() {  # bad NAME EXPECTED-FRAGMENT [extra sed on the study file]

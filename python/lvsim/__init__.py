@@ -6,6 +6,8 @@
     cfg = lvsim.config("run.h5")                         # the resolved case, typed
     st = lvsim.solver_stats("run.h5")                    # totals, per segment, per step
     cf = lvsim.open_coefficients("coeffs.h5")            # the Data Program's tables
+    tr = lvsim.open_trim("trim.h5")                      # trimmed states vs flight time
+    sd = lvsim.open_study("DIR/study.h5")                # {group: Dataset} of a study
     lvsim.compare("a.h5", "b.h5")                        # the metrics of `lvsim compare`
 
 Bad input is one LvsimFileError line naming the file (RunFailedError for a failed run).
@@ -15,6 +17,8 @@ from .coefficients import open_coefficients
 from .compare import compare, interpolate, open_compare
 from .run import (SolverStats, StoredInput, config, events, extract_inputs, inputs, open_run, provenance,
                   solver_stats, unique_time_index)
+from .study import open_study
+from .trim import open_trim
 from .wind import open_wind
 from ._h5 import file_kind as _file_kind, open_h5 as _open_h5
 
@@ -26,5 +30,5 @@ def kind(path) -> str:
 
 
 __all__ = ["LvsimFileError", "RunFailedError", "SolverStats", "StoredInput", "compare", "config", "events",
-           "extract_inputs", "inputs", "interpolate", "kind", "open_coefficients", "open_compare", "open_run", "open_wind", "provenance",
+           "extract_inputs", "inputs", "interpolate", "kind", "open_coefficients", "open_compare", "open_run", "open_study", "open_trim", "open_wind", "provenance",
            "python_name", "solver_stats", "unique_time_index"]

@@ -13,7 +13,6 @@
 
 #include "io/data_output.hpp"
 #include "sim/run_recorder.hpp"
-#include "solvers/solver_stats.hpp"
 
 namespace lvsim {
 

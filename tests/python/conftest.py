@@ -154,3 +154,10 @@ def wind_file(run_lvsim):
     run_lvsim("wind", "--profile", SRC / "configs" / "wind" / "msfc_synthetic_placeholder.toml", "--vehicle",
           DATA / "vehicle_small.toml", "--h5", out, "-q")
     return out
+
+
+@pytest.fixture(scope="session")
+def trim_file(run_lvsim):
+    out = run_lvsim.work / "trim.h5"
+    run_lvsim("trim", DATA / "case_small_trim.toml", "-o", out, "-q")
+    return out

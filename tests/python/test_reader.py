@@ -175,3 +175,12 @@ def test_failed_run(failed_run):
     assert ds.attrs["status"] == "failed" and ds.time.size >= 1
     assert ds.time.values[-1] <= ds.attrs["failure_time"]
     assert lvsim.solver_stats(failed_run)["steps"] > 0  # statistics stay readable
+
+
+def test_open_trim(trim_file):
+    tr = lvsim.open_trim(trim_file)
+    assert tr["phi"].dims == ("time",) and tr["phi"].attrs["units"] == "rad"
+    assert (tr["kinsol_flag"].values >= 0).all() and tr.attrs["trim_kind"] in ("drift", "full")
+    assert lvsim.kind(trim_file) == "trim"
+    with pytest.raises(lvsim.LvsimFileError, match="is a trim file, not a run file"):
+        lvsim.open_run(trim_file)
