@@ -78,6 +78,12 @@ void printReference(const StudySpec& spec, const ReferenceSummary& ref) {
   for (std::size_t g = 1; g < kNumStateGroups; ++g)
     std::cerr << ", " << toString(static_cast<StateGroup>(g)) << " " << formatNumber(ref.group_agreement[g], 3);
   std::cerr << " (resolve " << formatNumber(spec.reference.resolve, 3) << ")\n";
+  const EventErrors& e = ref.event_agreement;
+  if (!ref.events.empty())
+    std::cerr << "lvsim study: reference events: " << ref.events.size() << ", max |t_b - t_a| "
+              << formatNumber(e.max, 3) << " s (contact " << formatNumber(e.contact, 3) << ", release "
+              << formatNumber(e.release, 3) << ", aero " << formatNumber(e.aero, 3) << "), count difference "
+              << formatNumber(e.count_diff, 3) << "\n";
 }
 
 // Figures and the markdown report from the study file (validation/study_report.py).
@@ -90,8 +96,8 @@ void writeReport(const std::string& dir) {
 int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
   const bool existed = fs::exists(a.dir);
   try {
-    if (a.kind != "accuracy" && a.kind != "rkg-order")
-      throw InputError("", "KIND", 0, "'" + a.kind + "' is not a study kind (accuracy, rkg-order; events and stiffness are not implemented)");
+    if (a.kind != "accuracy" && a.kind != "rkg-order" && a.kind != "events")
+      throw InputError("", "KIND", 0, "'" + a.kind + "' is not a study kind (accuracy, events, rkg-order; stiffness is not implemented)");
     if (existed && !fs::is_directory(a.dir)) throw InputError(a.dir, "-o", 0, "exists and is not a directory");
     const StudySpec spec = readStudy(a.file, a.kind);
     std::size_t skipped = 0;
@@ -129,8 +135,8 @@ int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
 
 void addStudyCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<StudyArgs>();
-  CLI::App* sub = app.add_subcommand("study", "Integrator studies on a case: accuracy (work-precision), rkg-order (RKG step halving)");
-  sub->add_option("kind", args->kind, "study kind: accuracy | rkg-order")->required();  // checked by readStudy
+  CLI::App* sub = app.add_subcommand("study", "Integrator studies on a case: accuracy (work-precision), events (event-time errors), rkg-order (RKG step halving)");
+  sub->add_option("kind", args->kind, "study kind: accuracy | events | rkg-order")->required();  // checked by readStudy
   sub->add_option("study", args->file, "study file (TOML, docs/study-format.md)")->required();
   sub->add_option("-o,--output", args->dir, "output directory (resumed if it holds this study)")->required();
   sub->add_option("-j,--jobs", args->jobs, "parallel runs (default: the number of cores)")->check(CLI::PositiveNumber);

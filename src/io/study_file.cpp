@@ -180,7 +180,9 @@ Axis axisOf(std::vector<double> v) {
 }
 
 const char* kCostKeys[] = {"steps", "rhs_evals", "rhs_evals_ls", "rhs_total", "jac_evals", "lin_setups",
-                           "err_test_fails", "nonlin_conv_fails", "root_evals", "events"};
+                           "err_test_fails", "nonlin_conv_fails", "root_evals", "events", "segments",
+                           "chatter", "event_count_diff", "event_err_contact", "event_err_release",
+                           "event_err_aero", "event_err_max"};
 
 const std::map<std::string, std::string> kLongNames = {
     {"steps", "internal steps"},
@@ -193,6 +195,13 @@ const std::map<std::string, std::string> kLongNames = {
     {"nonlin_conv_fails", "nonlinear solver convergence failures"},
     {"root_evals", "root (witness) function evaluations"},
     {"events", "events recorded"},
+    {"segments", "integration segments (restarts + 1)"},
+    {"chatter", "1 if the run stopped at the chattering guard"},
+    {"event_count_diff", "sum over event kinds of |n - n_ref| (missed or extra events)"},
+    {"event_err_contact", "max |t - t_ref| of the matched contacts (stick_pos, stick_neg, graze), s"},
+    {"event_err_release", "max |t - t_ref| of the matched releases, s"},
+    {"event_err_aero", "max |t - t_ref| of the matched aero switches, s"},
+    {"event_err_max", "max |t - t_ref| over every matched state event, s"},
     {"max_rel_peak", "max over time and states of |error| / peak"},
     {"rms_rel", "RMS over states of (RMS over time of the error) / peak"},
     {"final_rel_peak", "max over states of |error at t_final| / peak"},
@@ -361,6 +370,22 @@ void writeReference(H5Writer& w, const StudySpec& spec, const ReferenceSummary& 
   w.setStringAttr(g, "solution_b", describe(spec.reference.methods[1]));
   w.setDoubleAttr(g, "resolve", spec.reference.resolve);
   w.setDoubleAttr(g, "first_pass_rtol", spec.reference.first_pass_rtol);
+  const EventErrors& e = ref.event_agreement;
+  w.setIntAttr(g, "n_events", static_cast<std::int64_t>(ref.events.size()));
+  for (const auto& [name, v] : {std::pair<const char*, double>{"contact", e.contact}, {"release", e.release},
+                                {"aero", e.aero}, {"max", e.max}, {"count_diff", e.count_diff}})
+    w.setDoubleAttr(g, std::string("event_agreement_") + name, v);
+  if (ref.events.empty()) return;
+  std::vector<double> t;
+  std::vector<std::int32_t> index;
+  std::string kinds;
+  for (const TimedEvent& ev : ref.events) {
+    index.push_back(static_cast<std::int32_t>(t.size())), t.push_back(ev.t);
+    kinds += (kinds.empty() ? "" : " ") + ev.kind;
+  }
+  w.writeScale(g, "event", index, "1", "event index of reference solution a");
+  w.writeSeries(g, "event_t", "event", t, "s", "event times of reference solution a");
+  w.setStringAttr(g + "/event_t", "kinds", kinds);
 }
 
 }  // namespace
@@ -372,8 +397,8 @@ StudySpec readStudy(const std::string& file, const std::string& kind) {
   spec.file = file;
   spec.kind = root.string("kind");
   if (spec.kind != kind) root.fail("kind", "the file is a '" + spec.kind + "' study, not '" + kind + "'");
-  if (kind != "accuracy" && kind != "rkg-order")
-    root.fail("kind", "unknown study kind '" + kind + "' (accuracy, rkg-order)");
+  if (kind != "accuracy" && kind != "rkg-order" && kind != "events")
+    root.fail("kind", "unknown study kind '" + kind + "' (accuracy, events, rkg-order)");
   const fs::path c = root.string("case");
   const fs::path full = c.is_absolute() ? c : fs::path(file).parent_path() / c;
   if (!fs::is_regular_file(full)) root.fail("case", "file not found: " + full.string());

@@ -202,4 +202,32 @@ std::vector<StudyRunResult> executeStudy(const std::vector<StudyMethod>& runs, i
   return results;
 }
 
+namespace {
+enum class EventClass { contact, release, aero, none };
+EventClass eventClass(const std::string& kind) {
+  if (kind == "stick_pos" || kind == "stick_neg" || kind == "graze") return EventClass::contact;
+  if (kind == "release") return EventClass::release;
+  if (kind == "aero_switch") return EventClass::aero;
+  return EventClass::none;
+}
+}  // namespace
+
+EventErrors eventErrors(const std::vector<TimedEvent>& run, const std::vector<TimedEvent>& ref) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, 3> err{nan, nan, nan};
+  double count_diff = 0;
+  for (const char* kind : {"stick_pos", "stick_neg", "graze", "release", "aero_switch"}) {
+    std::vector<double> a, b;
+    for (const TimedEvent& e : run) if (e.kind == kind) a.push_back(e.t);
+    for (const TimedEvent& e : ref) if (e.kind == kind) b.push_back(e.t);
+    count_diff += std::fabs(static_cast<double>(a.size()) - static_cast<double>(b.size()));
+    double& c = err[static_cast<std::size_t>(eventClass(kind))];
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+      c = std::isnan(c) ? std::fabs(a[k] - b[k]) : std::max(c, std::fabs(a[k] - b[k]));
+  }
+  EventErrors out{err[0], err[1], err[2], nan, count_diff};
+  for (double e : err) if (!std::isnan(e)) out.max = std::isnan(out.max) ? e : std::max(out.max, e);
+  return out;
+}
+
 }  // namespace lvsim

@@ -117,6 +117,22 @@ struct StudyRunResult {
   std::array<GroupErrors, kNumStateGroups> errors{};
 };
 
+// Event-time errors of a run against the reference's event list (events kind,
+// docs/study-format.md "Events"). Events are matched within their kind (stick_pos, stick_neg,
+// graze, release, aero_switch; breakpoints are not state events and are ignored), k-th to k-th in
+// time order. contact: stick_pos, stick_neg and graze; release; aero: aero_switch; each the max
+// |t - t_ref| over the matched events of the class (NaN if no event of the class is matched),
+// max over all classes; count_diff: sum over kinds of |n - n_ref| (a missed or extra event: the
+// errors then cover the matched ones only).
+struct TimedEvent {
+  std::string kind;
+  double t = 0;
+};
+struct EventErrors {
+  double contact = 0, release = 0, aero = 0, max = 0, count_diff = 0;
+};
+EventErrors eventErrors(const std::vector<TimedEvent>& run, const std::vector<TimedEvent>& ref);
+
 // Per-state data of the reference: peaks (over the reference trajectory), the state at the final
 // time, the tolerances used, and the agreement of the two solutions.
 struct ReferenceSummary {
@@ -126,6 +142,8 @@ struct ReferenceSummary {
   std::vector<double> agreement;          // max_rel_peak of B against A, per state
   std::array<double, kNumStateGroups> group_agreement{};
   std::string file_a, file_b;  // run files of the two solutions
+  std::vector<TimedEvent> events;  // of solution a
+  EventErrors event_agreement;     // solution b's event times against a's
 };
 
 // Groups the per-state errors (max_abs_i, rms_i over time, e_i(T)) into GroupErrors.

@@ -5,6 +5,7 @@
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "cli/run_setup.hpp"  // buildRun: moves to the simulation layer (issue 11)
@@ -92,6 +93,35 @@ void readPeaksAndFinal(const std::string& path, const std::vector<std::string>& 
   }
 }
 
+std::vector<TimedEvent> timedEvents(const std::vector<EventRecord>& ev) {
+  std::vector<TimedEvent> out;
+  for (const EventRecord& e : ev) out.push_back({e.kind, e.t});
+  return out;
+}
+
+// The events of a run file (/events/t, /events/kind with its flag_meanings).
+std::vector<TimedEvent> readEvents(const std::string& path) {
+  const H5Reader f(path);
+  std::vector<TimedEvent> out;
+  if (!f.exists("/events/t")) return out;
+  const std::vector<double> t = f.readSeries("/events/t");
+  const std::vector<std::int64_t> kind = f.readIntSeries("/events/kind");
+  std::vector<std::string> names;
+  std::istringstream is(f.stringAttr("/events/kind", "flag_meanings"));
+  for (std::string w; is >> w;) names.push_back(w);
+  for (std::size_t i = 0; i < t.size(); ++i) out.push_back({names.at(static_cast<std::size_t>(kind[i])), t[i]});
+  return out;
+}
+
+// Event-time errors, restarts and chattering-guard hits of one run (the events kind's metrics).
+void eventStats(const SimulatedRun& r, const std::vector<TimedEvent>& ref, StatMap& stats) {
+  const EventErrors e = r.status.ok ? eventErrors(timedEvents(r.record.events), ref)
+                                    : EventErrors{kNaN, kNaN, kNaN, kNaN, kNaN};
+  stats["event_err_contact"] = e.contact, stats["event_err_release"] = e.release;
+  stats["event_err_aero"] = e.aero, stats["event_err_max"] = e.max, stats["event_count_diff"] = e.count_diff;
+  stats["chatter"] = r.status.failure_flag == "chattering" || r.status.message.find("chatter") != std::string::npos;
+}
+
 }  // namespace
 
 RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector<double>& peaks) {
@@ -158,6 +188,8 @@ ReferenceSummary prepareReference(const StudySpec& spec, const DataProgramResult
   CompareOptions opt;
   opt.variables = ref.names;
   const CompareResult agree = compareRuns(ref.file_b, ref.file_a, opt);
+  ref.events = readEvents(ref.file_a);
+  ref.event_agreement = eventErrors(readEvents(ref.file_b), ref.events);
   ref.group_agreement.fill(0.0);
   for (const VariableError& v : agree.variables) {
     ref.agreement.push_back(v.max_rel_peak);
@@ -200,6 +232,7 @@ StudyRunResult StudyRunner::operator()(const StudyMethod& m) const {
   out.stats["rhs_total"] = out.stats["rhs_evals"] + out.stats["rhs_evals_ls"];
   out.stats["events"] = static_cast<double>(r.record.events.size());
   out.stats["segments"] = static_cast<double>(r.stats.segments.size());
+  eventStats(r, ref_.events, out.stats);
   if (!out.ok) {
     out.errors.fill({kNaN, kNaN, kNaN, kNaN, kNaN});
     return out;
