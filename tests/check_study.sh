@@ -15,28 +15,7 @@ trap 'rm -rf "$W"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 # Same numbers: every dataset and every attribute, except CPU times and the invocation's provenance.
-same() {
-  $PY - "$1" "$2" <<'PYEOF' || fail "$1 and $2 differ"
-import sys, h5py, numpy as np
-SKIP_ATTRS = {"command_line", "created", "date_created", "history"}
-def items(f):
-    out = {}
-    def visit(name, obj):
-        if isinstance(obj, h5py.Dataset) and not name.endswith("cpu_s"):
-            out["D " + name] = obj[()].tobytes()
-        for k, v in obj.attrs.items():
-            if k not in SKIP_ATTRS and k != "DIMENSION_LIST" and k != "REFERENCE_LIST":
-                out["A %s@%s" % (name, k)] = np.asarray(v).tobytes()
-    visit("/", f)
-    f.visititems(visit)
-    return out
-a, b = items(h5py.File(sys.argv[1], "r")), items(h5py.File(sys.argv[2], "r"))
-bad = [k for k in set(a) | set(b) if a.get(k) != b.get(k)]
-if bad:
-    print("differ:", sorted(bad)[:10]); sys.exit(1)
-print("identical: %d datasets and attributes" % len(a))
-PYEOF
-}
+same() { $PY "$SRC/tests/support/study_same.py" "$1" "$2" || fail "$1 and $2 differ"; }
 
 # 1. -j 1 and -j 2
 "$LVSIM" study accuracy "$STUDY" -o "$W/j1" -j 1 --no-report 2> "$W/j1.err" || { cat "$W/j1.err"; fail "-j 1 study"; }
@@ -97,8 +76,8 @@ touch "$W/afile"
 [ $? -eq 2 ] || fail "DIR a file: exit code"
 grep -q -- "afile: -o: exists and is not a directory" "$W/file.err" || { cat "$W/file.err"; fail "DIR a file: message"; }
 [ -s "$W/afile" ] && fail "DIR a file: the file was written"
-"$LVSIM" study events "$W/base.toml" -o "$W/ev" --no-report > /dev/null 2> "$W/kind.err"
+"$LVSIM" study stiffness "$W/base.toml" -o "$W/ev" --no-report > /dev/null 2> "$W/kind.err"
 [ $? -eq 2 ] || fail "unknown KIND: exit code"
-grep -q "KIND: 'events' is not a study kind" "$W/kind.err" || { cat "$W/kind.err"; fail "unknown KIND: message"; }
+grep -q "KIND: 'stiffness' is not a study kind" "$W/kind.err" || { cat "$W/kind.err"; fail "unknown KIND: message"; }
 [ -e "$W/ev" ] && fail "unknown KIND: DIR written"
 echo "check_study: ok"

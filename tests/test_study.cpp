@@ -188,6 +188,8 @@ TEST(StudyFile, ReadsTheShippedStudies) {
   std::size_t skipped = 0;
   EXPECT_GT(expandGrid(r.grid, &skipped).size(), 50u);
   EXPECT_GT(skipped, 0u);  // dq + KLU
+  for (const char* f : {"events.toml", "events_aero.toml", "events_small.toml"})
+    EXPECT_FALSE(expandGrid(readStudy(std::string(LVSIM_SOURCE_DIR "/configs/studies/") + f, "events").grid).empty()) << f;
 }
 
 TEST(StudyFile, BadInputNamesTheKey) {
@@ -266,4 +268,27 @@ TEST(BreakpointsStop, B4GainStepsPassAndAgreeWithReinit) {
   const Eigen::VectorXd diff = (stop.y_end - reinit.y_end).cwiseAbs();
   const double scale = reinit.y_end.cwiseAbs().maxCoeff();
   EXPECT_LT(diff.maxCoeff(), 1e-5 * scale);
+}
+
+// Event matching within kinds, k-th to k-th: hand-computed errors per class; a breakpoint is not a
+// state event; a missed event counts in count_diff and leaves the matched errors.
+TEST(StudyEvents, ErrorsPerClassAndMissedEvents) {
+  const std::vector<TimedEvent> ref{{"stick_pos", 1.0}, {"release", 2.0}, {"breakpoint", 2.5},
+                                    {"stick_neg", 3.0}, {"release", 4.0}, {"aero_switch", 5.0}};
+  const std::vector<TimedEvent> run{{"stick_pos", 1.001}, {"release", 1.9}, {"stick_neg", 3.02},
+                                    {"release", 4.003}, {"aero_switch", 5.0005}};
+  const EventErrors e = eventErrors(run, ref);
+  EXPECT_NEAR(e.contact, 0.02, 1e-12);
+  EXPECT_NEAR(e.release, 0.1, 1e-12);
+  EXPECT_NEAR(e.aero, 0.0005, 1e-12);
+  EXPECT_NEAR(e.max, 0.1, 1e-12);
+  EXPECT_EQ(e.count_diff, 0.0);  // the breakpoint is ignored on both sides
+  const std::vector<TimedEvent> missed{{"stick_pos", 1.0}, {"release", 2.0}};
+  const EventErrors m = eventErrors(missed, ref);
+  EXPECT_EQ(m.count_diff, 3.0);  // stick_neg, release, aero_switch missing
+  EXPECT_EQ(m.contact, 0.0);
+  EXPECT_TRUE(std::isnan(m.aero));  // no aero switch matched
+  const EventErrors none = eventErrors({}, {{"breakpoint", 1.0}});
+  EXPECT_TRUE(std::isnan(none.max));
+  EXPECT_EQ(none.count_diff, 0.0);
 }

@@ -1,0 +1,61 @@
+#!/bin/bash
+# lvsim study events, end to end on the reduced grid (configs/studies/events_small.toml: the stop
+# case cut at 4.8 s, three contacts and three releases on both stops): -j 1 and -j 2 give
+# bitwise-identical study files; the reference's two event lists agree; every CVODE run finds every
+# event; event-time errors fall with rtol; the RKG located rule beats the held rule; bad input is one
+# line naming the key, exit 2, nothing written.
+# Usage: bash check_study_events.sh LVSIM_BINARY SOURCE_DIR
+set -u
+LVSIM=$1
+SRC=$2
+PY=/usr/bin/python3
+STUDY=$SRC/configs/studies/events_small.toml
+W=$(mktemp -d)
+trap 'rm -rf "$W"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+same() { $PY "$SRC/tests/support/study_same.py" "$1" "$2" || fail "$1 and $2 differ"; }
+
+"$LVSIM" study events "$STUDY" -o "$W/j1" -j 1 --no-report 2> "$W/j1.err" || { cat "$W/j1.err"; fail "-j 1 study"; }
+grep -q "reference events: 6, max |t_b - t_a|" "$W/j1.err" || { cat "$W/j1.err"; fail "reference event agreement not printed"; }
+grep -q "10/10 runs, elapsed" "$W/j1.err" || fail "no progress line"
+"$LVSIM" study events "$STUDY" -o "$W/j2" -j 2 --no-report 2> /dev/null || fail "-j 2 study"
+same "$W/j1/study.h5" "$W/j2/study.h5"
+
+$PY - "$W/j1/study.h5" <<'PYEOF' || fail "event metrics"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+ref, c, r = f["reference"], f["cvode"], f["rkg"]
+kinds = ref["event_t"].attrs["kinds"].split()
+assert kinds.count(b"release") == 3 and kinds.count(b"stick_neg") == 2 and kinds.count(b"stick_pos") == 1, kinds
+# Both reference solutions locate every event; measured agreement 4e-11 s on the full case. 1e-9 s
+# is 100x the smallest CVODE error of the grid's tightest run (1e-7 s): the reference resolves it.
+assert ref.attrs["event_agreement_count_diff"] == 0
+assert ref.attrs["event_agreement_max"] <= 1e-9, ref.attrs["event_agreement_max"]
+assert np.all(c["status"][()] == 1) and np.all(c["event_count_diff"][()] == 0)
+assert np.all(c["root_evals"][()] > 0) and np.all(c["segments"][()] >= 7) and np.all(c["chatter"][()] == 0)
+e = c["event_err_max"][()]  # [config, rtol 1e-4 1e-6 1e-8]
+# Four decades of rtol buy at least two of event time (errors are O(rtol^(q/(q+1))) or better).
+assert np.all(e[:, 2] < e[:, 0] / 100), e
+# The located rule finds the crossing inside the step (4th order); held decides at step boundaries.
+rules = [r["rule"].attrs["flag_meanings"].split()[k] for k in r["rule"][()]]
+held, located = r["event_err_max"][rules.index(b"held"), :], r["event_err_max"][rules.index(b"located"), :]
+assert np.all(located < held / 10), (held, located)
+assert np.all(r["event_count_diff"][()] == 0)
+PYEOF
+
+bad() {  # bad NAME EXPECTED-FRAGMENT
+  local name=$1 expect=$2 out=$W/bad_$1
+  "$LVSIM" study events "$W/$name.toml" -o "$out" --no-report > /dev/null 2> "$W/$name.err"
+  local rc=$?
+  [ $rc -eq 2 ] || fail "$name: exit $rc, expected 2"
+  [ "$(wc -l < "$W/$name.err")" -eq 1 ] || { cat "$W/$name.err"; fail "$name: not one line"; }
+  grep -q -- "$expect" "$W/$name.err" || { cat "$W/$name.err"; fail "$name: message lacks '$expect'"; }
+  [ -e "$out" ] && fail "$name: $out was written"
+  return 0
+}
+sed "s#case = \"#case = \"$SRC/configs/studies/#" "$STUDY" > "$W/base.toml"
+{ cat "$W/base.toml"; echo "contacts = 3"; } > "$W/unknown.toml"
+sed 's/^dt = .*/dt = []/' "$W/base.toml" > "$W/empty.toml"
+bad unknown "contacts"
+bad empty "rkg.dt: empty list"
+echo "check_study_events: ok"
