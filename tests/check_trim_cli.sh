@@ -69,4 +69,6 @@ expect_error() {  # expect_error NAME FRAGMENT... -- ARGS: exit 2, one line with
 expect_error "time outside the span" "--times" "t = 500 s" "outside" -- trim "$case" --times 40,500
 expect_error "singular trim" "--kind full" "t = 0 s" "singular" "Y is undetermined" -- \
   trim "$src/tests/data/case_small.toml" --kind full
+expect_error "run --init trim, singular" "--init trim" "t = 0 s" "singular" -- \
+  run "$src/tests/data/case_small.toml" --init trim
 echo "check_trim_cli: ok"

@@ -5,6 +5,7 @@
 
 #include "cli/cmd_compare.hpp"
 #include "cli/cmd_data.hpp"
+#include "cli/cmd_linearize.hpp"
 #include "cli/cmd_run.hpp"
 #include "cli/cmd_trim.hpp"
 #include "cli/cmd_wind.hpp"
@@ -21,6 +22,7 @@ int runCli(int argc, char** argv) {
   addCompareCommand(app, argc, argv);
   addWindCommand(app, argc, argv);
   addTrimCommand(app, argc, argv);
+  addLinearizeCommand(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

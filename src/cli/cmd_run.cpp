@@ -120,6 +120,9 @@ int runCase(const RunArgs& a, int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "lvsim run: " << e.what() << "\n";
     return 2;
+  } catch (const TrimError& e) {  // --init trim: no trim exists (the input's, 2) or KINSOL failed (3), as lvsim trim
+    std::cerr << "lvsim run: " << a.case_file << ": --init " << a.init << ": " << e.what() << "\n";
+    return e.reason() == "kinsol" ? 3 : 2;
   } catch (const std::exception& e) {
     std::cerr << "lvsim run: " << a.case_file << ": " << e.what() << "\n";
     return 1;

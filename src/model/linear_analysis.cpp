@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numeric>
 #include <stdexcept>
 
 namespace lvsim {
@@ -89,6 +90,28 @@ std::vector<Crossing> stabilityMargins(const StateSpace& s, const std::vector<do
     }
   }
   std::stable_sort(out.begin(), out.end(), [](const Crossing& x, const Crossing& y) { return x.w < y.w; });
+  return out;
+}
+
+std::vector<Eigenmode> identifyModes(const Eigen::MatrixXd& A, const std::vector<int>& group_of_state, int n_groups) {
+  if (A.rows() != A.cols() || static_cast<std::size_t>(A.rows()) != group_of_state.size())
+    throw std::invalid_argument("identify modes: the state groups do not match the matrix");
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  const Eigen::MatrixXcd& V = es.eigenvectors();
+  const Eigen::MatrixXcd W = V.partialPivLu().solve(Eigen::MatrixXcd::Identity(A.rows(), A.cols()));  // rows: left vectors
+  std::vector<Eigenmode> out;
+  for (Eigen::Index k = 0; k < A.rows(); ++k) {
+    std::vector<double> part(static_cast<std::size_t>(n_groups), 0.0);
+    for (Eigen::Index i = 0; i < A.rows(); ++i) part.at(static_cast<std::size_t>(group_of_state[i])) += std::abs(W(k, i) * V(i, k));
+    const auto top = std::max_element(part.begin(), part.end());
+    const double total = std::accumulate(part.begin(), part.end(), 0.0);
+    out.push_back({es.eigenvalues()(k), static_cast<int>(top - part.begin()), total > 0 ? *top / total : 0.0});
+  }
+  std::sort(out.begin(), out.end(), [](const Eigenmode& a, const Eigenmode& b) {
+    if (a.group != b.group) return a.group < b.group;
+    if (a.omega() != b.omega()) return a.omega() < b.omega();
+    return a.lambda.imag() > b.lambda.imag();
+  });
   return out;
 }
 

@@ -36,4 +36,21 @@ struct Crossing {
 // is nonsingular), in increasing w. Throws std::invalid_argument on a grid with < 2 points.
 std::vector<Crossing> stabilityMargins(const StateSpace& s, const std::vector<double>& grid);
 
+// One eigenvalue of a frozen system, identified by its eigenvectors: `group` is the state group with
+// the largest share of the mode's participation factors |p_ki| = |w_ik v_ki| (v_i the right, w_i the
+// left eigenvector, W = V^-1; Perez-Arriaga, Verghese & Schweppe 1982): unlike a share of |v|^2 they
+// do not depend on the states' units (a diagonal scaling cancels in w_ik v_ki). `share` is that
+// group's fraction of sum_k |p_ki| (in (0, 1]).
+struct Eigenmode {
+  std::complex<double> lambda;
+  int group = 0;
+  double share = 0;
+  double omega() const { return std::abs(lambda); }                                     // rad/s
+  double zeta() const { return omega() > 0 ? -lambda.real() / omega() : std::nan(""); }  // 1 (NaN at lambda = 0)
+};
+
+// Every eigenvalue of A with its group (group_of_state[k] in [0, n_groups) for each state k),
+// sorted by group, then |lambda|, then decreasing Im. Throws std::invalid_argument on a size mismatch.
+std::vector<Eigenmode> identifyModes(const Eigen::MatrixXd& A, const std::vector<int>& group_of_state, int n_groups);
+
 }  // namespace lvsim
