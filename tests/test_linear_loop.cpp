@@ -63,3 +63,40 @@ TEST(LinearLoop, LoopResponseEqualsTheClosedLoopSimulationDrivenAtBetaC) {
 
 }  // namespace
 }  // namespace lvsim
+
+namespace lvsim {
+namespace {
+
+// Mode identification by participation factors: on the synthetic vehicle (bending 12/30/55 rad/s,
+// slosh 2.5/3/3.5 rad/s, well separated) each bending and slosh group owns exactly one oscillatory
+// closed-loop pole, clearly (share > 0.7), and a diagonal rescaling of the states (units) changes
+// neither the labels nor the shares (w_ik v_ki is scale-invariant).
+TEST(LinearLoop, ModesIdentifiedByParticipationFactorsIndependentOfStateUnits) {
+  ClosedLoopVehicle m = test::makeVehicle(test::Case{});
+  const LoopLinearization lin = linearizeLoop(m, 0.0, Eigen::VectorXd::Zero(m.size()));
+  const ModeGroups g = modeGroups(m);
+  const int ng = static_cast<int>(g.names.size());
+  const std::vector<Eigenmode> modes = identifyModes(lin.J, g.of_state, ng);
+  for (int grp = g.bending(0); grp <= g.slosh(2); ++grp) {
+    int n = 0;
+    for (const Eigenmode& e : modes)
+      if (e.group == grp && e.lambda.imag() > 0) {
+        ++n;
+        EXPECT_GT(e.share, 0.7) << g.names[grp];
+      }
+    EXPECT_EQ(n, 1) << g.names[grp];
+  }
+  Eigen::VectorXd d(m.size());
+  for (int k = 0; k < m.size(); ++k) d(k) = std::pow(10.0, (k * 7) % 5 - 2);  // 1e-2 .. 1e2 (m vs cm vs km)
+  const Eigen::MatrixXd Js = d.cwiseInverse().asDiagonal() * lin.J * d.asDiagonal();
+  const std::vector<Eigenmode> scaled = identifyModes(Js, g.of_state, ng);
+  ASSERT_EQ(scaled.size(), modes.size());
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    EXPECT_EQ(scaled[i].group, modes[i].group) << i;
+    EXPECT_NEAR(scaled[i].share, modes[i].share, 1e-6) << i;  // exact in exact arithmetic; the rest is the eigensolver rounding
+    EXPECT_LE(std::abs(scaled[i].lambda - modes[i].lambda), 1e-6 * std::max(1.0, std::abs(modes[i].lambda))) << i;
+  }
+}
+
+}  // namespace
+}  // namespace lvsim
