@@ -5,6 +5,7 @@
 
 #include "cli/cmd_compare.hpp"
 #include "cli/cmd_data.hpp"
+#include "cli/cmd_linearize.hpp"
 #include "cli/cmd_run.hpp"
 #include "cli/cmd_trim.hpp"
 #include "cli/cmd_study.hpp"
@@ -28,6 +29,7 @@ int runCli(int argc, char** argv) {
   addVerbosityFlags(app);
   addTrimCommand(app, argc, argv);
   addStudyCommand(app, argc, argv);
+  addLinearizeCommand(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

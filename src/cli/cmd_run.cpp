@@ -109,6 +109,9 @@ int runCase(const RunArgs& a, int argc, char** argv) {
   } catch (const OutputError& e) {
     std::cerr << "lvsim run: " << e.what() << "\n";
     return kExitIo;
+  } catch (const TrimError& e) {  // --init trim: no trim exists (the input's, 2) or KINSOL failed (3), as lvsim trim
+    std::cerr << "lvsim run: " << a.case_file << ": --init " << a.init << ": " << e.what() << "\n";
+    return e.reason() == "kinsol" ? kExitSolver : kExitInput;
   } catch (const std::exception& e) {
     std::cerr << "lvsim run: " << a.case_file << ": " << e.what() << "\n";
     return exitCodeOf(e);

@@ -4,7 +4,7 @@
 // with per-state absolute tolerances scaled to each state's peak (from a first pass). This header is
 // the engine: the specification, the grid expansion, the metrics and the parallel, resumable
 // executor. The files (study TOML, per-run results, the study HDF5) are read and written in
-// io/study_file.*; the runs themselves in study_run.cpp.
+// study/study_file.*; the runs themselves in study_run.cpp.
 #include <array>
 #include <cstddef>
 #include <functional>
