@@ -18,8 +18,9 @@
 
 namespace lvsim::fuzz {
 
+// Never freed: the exit handler that removes the directory runs after static destructors.
 inline const std::string& scratchDir() {
-  static const std::string dir = [] {
+  static const std::string* const dir = new std::string([] {
     namespace fs = std::filesystem;
     const fs::path base = fs::exists("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
     const fs::path d = base / ("lvsim-fuzz-" + std::to_string(::getpid()));
@@ -30,8 +31,8 @@ inline const std::string& scratchDir() {
                   fs::copy_options::overwrite_existing);
     std::atexit([] { std::filesystem::remove_all(scratchDir()); });
     return d.string();
-  }();
-  return dir;
+  }());
+  return *dir;
 }
 
 // Writes the input to scratchDir()/name and returns the path.

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # libFuzzer harnesses of the input readers (fuzz/): build them (clang, ASan + UBSan, build-fuzz/)
-# and run each for SECONDS (default 60) from its seed corpus (configs/, tests/), in parallel jobs
-# of one process each. Any crash, sanitizer report, timeout (> 20 s per input) or out-of-memory is
-# a failure: the reproducer is left in build-fuzz/findings/ and must become a regression file in a
-# bad-input corpus (tests/bad_*). Prints executions and time per harness, and the total.
+# and run each for SECONDS (default 60) from its seed corpus (configs/, tests/), as many harnesses
+# at a time as there are cores (FUZZ_JOBS overrides). Any crash, sanitizer report, timeout (> 20 s
+# per input) or out-of-memory is a failure (exit 1): the reproducer is left in build-fuzz/findings/
+# and must become a regression file in a bad-input corpus (tests/bad_*). Prints executions and
+# time per harness, and the total. CI (.ci/run) runs a short slice.
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]     harnesses: vehicle case csv wind (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-60}; shift || true
 harnesses=("$@"); [ ${#harnesses[@]} -gt 0 ] || harnesses=(vehicle case csv wind)
 dir=build-fuzz
-# -O1 without debug info: the build is the slow part of a short slice (Eigen under ASan); the
+# -O1 with line tables only: the build is the slow part of a short slice (Eigen under ASan); the
 # sanitizer reports still name functions and lines (-gline-tables-only).
 CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" \
   -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" -DLVSIM_FUZZ=ON -DLVSIM_BENCH=OFF -DLVSIM_WERROR=OFF $(command -v ccache > /dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache) > /dev/null
@@ -26,21 +27,30 @@ seed() {
   esac
 }
 mkdir -p "$dir/findings"
-total=0; status=0
-for h in "${harnesses[@]}"; do
-  corpus=$dir/corpus/$h; mkdir -p "$corpus"
+# run_one H: fuzzes harness H for $secs s; its result line goes to $dir/fuzz_H.result.
+run_one() {
+  local h=$1 corpus=$dir/corpus/$1 log=$dir/fuzz_$1.log start n rc=0
+  mkdir -p "$corpus"
   for f in $(seed "$h"); do cp "$f" "$corpus/"; done
-  # dict: TOML/CSV tokens help the mutator reach the number parser and the table checks.
-  log=$dir/fuzz_$h.log
   start=$(date +%s)
-  if ! "$dir/fuzz_$h" -max_total_time="$secs" -timeout=20 -rss_limit_mb=2048 -max_len=16384 \
-      -artifact_prefix="$dir/findings/$h-" -print_final_stats=1 "$corpus" > "$log" 2>&1; then
-    echo "FAIL fuzz_$h: finding in $dir/findings/ (log $log)"; grep -m3 -E "ERROR|runtime error|Timeout|out-of-memory|terminate" "$log" || true
-    status=1
-  fi
-  n=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1); n=${n:-0}
-  echo "fuzz_$h: $n executions in $(( $(date +%s) - start )) s"
-  total=$((total + n))
+  "$dir/fuzz_$h" -max_total_time="$secs" -timeout=20 -rss_limit_mb=2048 -max_len=16384 \
+    -artifact_prefix="$dir/findings/$h-" -print_final_stats=1 "$corpus" > "$log" 2>&1 || rc=$?
+  n=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  { [ $rc -eq 0 ] || { echo "FAIL fuzz_$h: finding in $dir/findings/ (log $log)"
+      grep -m3 -E "ERROR|runtime error|Timeout|out-of-memory|terminate" "$log" || true; }
+    echo "fuzz_$h: ${n:-0} executions in $(( $(date +%s) - start )) s"; } > "$dir/fuzz_$h.result"
+  return $rc
+}
+jobs=${FUZZ_JOBS:-$(nproc)}; status=0; running=0
+for h in "${harnesses[@]}"; do
+  if [ $running -ge "$jobs" ]; then wait -n || status=1; running=$((running - 1)); fi
+  run_one "$h" & running=$((running + 1))
+done
+while [ $running -gt 0 ]; do wait -n || status=1; running=$((running - 1)); done
+total=0
+for h in "${harnesses[@]}"; do
+  cat "$dir/fuzz_$h.result"
+  total=$((total + $(sed -n 's/^fuzz_.*: \([0-9]*\) executions.*/\1/p' "$dir/fuzz_$h.result")))
 done
 echo "fuzz: $total executions in total"
 exit $status
