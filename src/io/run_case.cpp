@@ -87,11 +87,19 @@ long integerAtLeast(const TomlSection& s, const std::string& key, long fallback,
   return s.integer(key, lowest, std::numeric_limits<int>::max());
 }
 
+// The file named by `key` must be a regular file. The non-throwing query: a name the system
+// rejects (too long, found by fuzzing) is this one-line error, not a filesystem_error.
+void requireNamedFile(const TomlSection& s, const std::string& key, const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    s.fail(key, "file not found: " + file.string() + (ec ? " (" + ec.message() + ")" : ""));
+}
+
 // A file named relative to the case file's directory; it must exist.
 std::string existingFile(const TomlSection& s, const std::string& key) {
   const fs::path p = s.string(key);
   const fs::path full = p.is_absolute() ? p : fs::path(s.file()).parent_path() / p;
-  if (!fs::is_regular_file(full)) s.fail(key, "file not found: " + full.string());
+  requireNamedFile(s, key, full);
   return full.string();
 }
 
@@ -451,8 +459,7 @@ RunCase readRunCase(const std::string& file) {
   if (root.has("wind")) {
     root.section("wind");  // marks the key, checks it is a table
     rc.wind = parseWindCase(*doc.get("wind")->as_table(), file);
-    if (rc.wind.kind != "none" && !fs::is_regular_file(rc.wind.profile_file))
-      optionalSection(root, "wind").fail("profile", "file not found: " + rc.wind.profile_file);
+    if (rc.wind.kind != "none") requireNamedFile(optionalSection(root, "wind"), "profile", rc.wind.profile_file);
   }
   rc.initial = readInitial(doc, root);
   readOutput(optionalSection(root, "output"), rc);
