@@ -52,6 +52,17 @@ a, b = (h5py.File(f, "r") for f in sys.argv[1:3])
 for k in a["linear"]:
     assert a["linear"][k][()].tobytes() == b["linear"][k][()].tobytes(), k
 PY
+# The Python reader (python/lvsim, docs/python.md) opens it on the same dimensions.
+PYTHONPATH="$src/python" $py - "$tmp/lin.h5" <<'PY' || fail "lvsim.open_linear"
+import sys, lvsim
+ln = lvsim.open_linear(sys.argv[1])
+assert ln.gain_dB.dims == ("time", "omega") and lvsim.kind(sys.argv[1]) == "linearization"
+try:
+    lvsim.open_trim(sys.argv[1])
+    raise SystemExit("open_trim accepted a linearization file")
+except lvsim.LvsimFileError as e:
+    assert "is a linearization file, not a trim file" in str(e), e
+PY
 
 expect_error() {  # expect_error NAME FRAGMENT... -- ARGS: exit 2, one line with every fragment, no file
   local name=$1; shift; local frags=()

@@ -7,6 +7,7 @@
     st = lvsim.solver_stats("run.h5")                    # totals, per segment, per step
     cf = lvsim.open_coefficients("coeffs.h5")            # the Data Program's tables
     tr = lvsim.open_trim("trim.h5")                      # trimmed states vs flight time
+    ln = lvsim.open_linear("lin.h5")                     # modes, L(jw), margins vs time
     sd = lvsim.open_study("DIR/study.h5")                # {group: Dataset} of a study
     lvsim.compare("a.h5", "b.h5")                        # the metrics of `lvsim compare`
 
@@ -17,6 +18,7 @@ from .coefficients import open_coefficients
 from .compare import compare, interpolate, open_compare
 from .run import (SolverStats, StoredInput, config, events, extract_inputs, inputs, open_run, provenance,
                   solver_stats, unique_time_index)
+from .linear import open_linear
 from .study import open_study
 from .trim import open_trim
 from .wind import open_wind
@@ -30,5 +32,5 @@ def kind(path) -> str:
 
 
 __all__ = ["LvsimFileError", "RunFailedError", "SolverStats", "StoredInput", "compare", "config", "events",
-           "extract_inputs", "inputs", "interpolate", "kind", "open_coefficients", "open_compare", "open_run", "open_study", "open_trim", "open_wind", "provenance",
+           "extract_inputs", "inputs", "interpolate", "kind", "open_coefficients", "open_compare", "open_linear", "open_run", "open_study", "open_trim", "open_wind", "provenance",
            "python_name", "solver_stats", "unique_time_index"]

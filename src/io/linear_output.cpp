@@ -170,7 +170,7 @@ void writeLinearH5(const std::string& path, const LinearTable& lt, const std::ma
   std::size_t nc = 1;
   for (const FrozenResponse& p : lt.points) nc = std::max(nc, p.crossings.size());
   H5Writer w(path);
-  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  writeProvenance(w, prov);  // input texts as datasets (io/h5file.hpp)
   w.setStringAttr("/", "trim_kind", toString(lt.spec.kind));
   w.setDoubleAttr("/", "omega_min", lt.omega_min);
   w.setDoubleAttr("/", "omega_max", lt.omega_max);

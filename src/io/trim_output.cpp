@@ -25,7 +25,7 @@ void checkTable(const std::string& path, const TrimTable& tt) {
 }
 
 void writeRoot(H5Writer& w, const TrimTable& tt, const ProvenanceAttrs& prov) {
-  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  writeProvenance(w, prov);  // input texts as datasets (io/h5file.hpp)
   w.setStringAttr("/", "trim_kind", toString(tt.spec.kind));
   w.setDoubleAttr("/", "drift", tt.spec.drift);
   w.setDoubleAttr("/", "drift_rate", tt.spec.drift_rate);

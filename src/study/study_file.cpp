@@ -486,7 +486,7 @@ void writeStudyH5(const std::string& path, const StudySpec& spec, const std::vec
                   const std::vector<StudyRunResult>& results, const ReferenceSummary& ref, std::size_t skipped,
                   const ProvenanceAttrs& prov) {
   H5Writer w(path);
-  for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  writeProvenance(w, prov);  // input texts as datasets (io/h5file.hpp)
   w.setStringAttr("/", "study_kind", spec.kind);
   w.setStringAttr("/", "study_file", spec.file);
   w.setStringAttr("/", "case_file", spec.base.file);
