@@ -24,7 +24,7 @@ intact() { [ "$(cat "$1")" = "previous" ] || bad "$2: previous $1 not intact"; }
 mkdir -p "$mnt"
 if mount -t tmpfs -o size=256k tmpfs "$mnt" 2> /dev/null; then
   for out in out.h5 coeffs.h5; do echo previous > "$mnt/$out"; done
-  "$lvsim" run "$tmp/case.toml" -o "$mnt/out.h5" > /dev/null 2> "$tmp/err"; rc=$?
+  "$lvsim" run "$tmp/case.toml" -o "$mnt/out.h5" -q > /dev/null 2> "$tmp/err"; rc=$?
   [ $rc -eq 4 ] || bad "full disk (run): exit $rc, expected 4: $(cat "$tmp/err")"
   [ "$(wc -l < "$tmp/err")" -eq 1 ] || bad "full disk (run): not one line: $(cat "$tmp/err")"
   clean "$mnt" out.h5 "full disk (run)"; intact "$mnt/out.h5" "full disk (run)"

@@ -12,7 +12,7 @@ case=$src/tests/data/case_yaw_tables_diverges.toml
 fail=0
 expect_rc() { [ "$2" -eq "$1" ] || { echo "FAIL: $3: exit $2, expected $1"; fail=1; }; }
 
-"$lvsim" run "$case" -o "$tmp/tables.h5" 2> "$tmp/err"; rc=$?
+"$lvsim" run "$case" -o "$tmp/tables.h5" -q 2> "$tmp/err"; rc=$?
 expect_rc 3 $rc "tables run"
 [ "$(wc -l < "$tmp/err")" -eq 1 ] || { echo "FAIL: tables run: not one line: $(cat "$tmp/err")"; fail=1; }
 grep -q "state diverged at t = " "$tmp/err" || { echo "FAIL: no divergence message: $(cat "$tmp/err")"; fail=1; }

@@ -27,7 +27,7 @@ for path, kind in zip(sys.argv[1:3], ["drift", "full"]):
               "Y_ddot", "iterations", "fnorm", "fnorm_initial", "kinsol_flag", "mode"]:
         assert k in g and txt(g[k].attrs["units"]) and txt(g[k].attrs["long_name"]), k
     assert txt(f.attrs["trim_kind"]) == kind and txt(f.attrs["git_commit"]) and "trim" in txt(f.attrs["command_line"])
-    assert "vehicle_small" in txt(f.attrs["input_text"])
+    assert "vehicle_small" in txt(f["input_text"][()])  # a root dataset (docs/hdf5-schema.md)
     flag, it = g["kinsol_flag"][:], g["iterations"][:]
     # KIN_SUCCESS after >= 1 Newton step, or KIN_INITIAL_GUESS_OK (liftoff: q = 0, the zero state is the trim)
     assert (((flag == 0) & (it >= 1)) | ((flag == 1) & (it == 0))).all() and (g["fnorm"][:] <= 1e-10).all()
@@ -70,5 +70,5 @@ expect_error "time outside the span" "--times" "t = 500 s" "outside" -- trim "$c
 expect_error "singular trim" "--kind full" "t = 0 s" "singular" "Y is undetermined" -- \
   trim "$src/tests/data/case_small.toml" --kind full
 expect_error "run --init trim, singular" "--init trim" "t = 0 s" "singular" -- \
-  run "$src/tests/data/case_small.toml" --init trim
+  run "$src/tests/data/case_small.toml" --init trim -q  # -q: no placeholder warning
 echo "check_trim_cli: ok"

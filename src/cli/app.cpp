@@ -26,10 +26,10 @@ int runCli(int argc, char** argv) {
   addRunCommand(app, argc, argv);
   addCompareCommand(app, argc, argv);
   addWindCommand(app, argc, argv);
-  addVerbosityFlags(app);
   addTrimCommand(app, argc, argv);
   addStudyCommand(app, argc, argv);
   addLinearizeCommand(app, argc, argv);
+  addVerbosityFlags(app);  // -q / -v on every subcommand above
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

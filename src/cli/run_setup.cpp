@@ -55,7 +55,7 @@ RunSetup buildRun(const RunCase& c, const DataProgramResult& data) {
   if (wind.placeholder) s.placeholders.push_back("wind profile " + c.wind.profile_file + " [placeholder]");
   if (!s.data.cascade_error.empty())  // buildProblem refused it for RKG
     std::cerr << "lvsim run: warning: " << c.vehicle << ": " << s.data.cascade_error
-              << " (not used: " << integratorName(c) << " runs the LU path)\n";
+              << " (not used: " << (c.solver == SolverKind::Cvode ? "CVODE" : "ARKODE") << " runs the LU path)\n";
   if (c.solver == SolverKind::Rkg && c.rkg_coefficients == RkgCoefficients::Tables)
     warnTablesConditioning(s.data, c.interp, c.vehicle);
   return s;

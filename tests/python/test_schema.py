@@ -48,6 +48,10 @@ def _undocumented(path, kind):
     with h5py.File(path, "r") as f:
         missing += [f"/ attribute {a}" for a in f.attrs if not any(p.match(a) for p in root)]
         for g in f:
+            if isinstance(f[g], h5py.Dataset):  # root datasets (input_text<_n>) are named with the root attributes
+                if not any(p.match(g) for p in root):
+                    missing.append(f"/{g} (root dataset)")
+                continue
             if g not in groups:
                 missing.append(f"/{g} (group)")
                 continue

@@ -7,7 +7,8 @@ def items(f):
     out = {}
     def visit(name, obj):
         if isinstance(obj, h5py.Dataset) and not name.endswith("cpu_s"):
-            out["D " + name] = obj[()].tobytes()
+            v = obj[()]  # a scalar string (the stored input texts) comes back as bytes
+            out["D " + name] = v if isinstance(v, bytes) else np.asarray(v).tobytes()
         for k, v in obj.attrs.items():
             if k not in SKIP_ATTRS and k != "DIMENSION_LIST" and k != "REFERENCE_LIST":
                 out["A %s@%s" % (name, k)] = np.asarray(v).tobytes()
