@@ -25,10 +25,12 @@ endif()
 
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Spectra 1.0 REQUIRED)  # header-only: the lowest beam modes by shift-invert Lanczos
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)  # the Data Program computes its nodes on a thread pool
 
 # Provenance compiled into the program: version and git commit of the source tree, refreshed at
 # every build (cmake/version.cmake rewrites the header only when the commit changes).
@@ -44,7 +46,7 @@ add_custom_target(lvsim_version ALL
 file(GLOB LVSIM_MODEL_SRC CONFIGURE_DEPENDS src/model/*.cpp)
 add_library(lvsim_model STATIC ${LVSIM_MODEL_SRC})
 target_include_directories(lvsim_model PUBLIC src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen)
+target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen Spectra::Spectra Threads::Threads)
 
 # Solvers: integration (SUNDIALS CVODE, KLU, RKG); knows nothing of file formats.
 file(GLOB LVSIM_SOLVERS_SRC CONFIGURE_DEPENDS src/solvers/*.cpp)

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/provenance.hpp"
+#include "io/coefficient_file.hpp"
 #include "io/errors.hpp"
 #include "io/vehicle_toml.hpp"
 
@@ -13,6 +14,7 @@ namespace {
 
 struct DataArgs {
   std::string vehicle, output, listing, variant = "resolved";
+  int threads = 0;  // <= 0: the machine's cores
 };
 
 int runData(const DataArgs& a, int argc, char** argv) {
@@ -21,12 +23,14 @@ int runData(const DataArgs& a, int argc, char** argv) {
     const Variant variant = a.variant == "1967-literal" ? Variant::Literal1967 : Variant::Resolved;
     DataProgramResult r;
     try {
-      r = runDataProgram(v, variant);
+      DataProgramOptions o;
+      o.threads = a.threads;
+      r = runDataProgram(v, variant, o);
     } catch (const std::domain_error& e) {
       throw InputError(a.vehicle, "", 0, e.what());
     }
     const ProvenanceAttrs prov = makeProvenance(argc, argv, {a.vehicle});
-    writeDataProgramH5(a.output, r, prov);
+    writeDataProgramH5(a.output, r, prov, coefficientContentHash(a.vehicle, variant));
     if (!a.listing.empty()) writeDataProgramListing(a.listing, r, prov);
     std::cout << "lvsim data: " << r.points.size() << " time nodes, " << r.placeholders.size()
               << " placeholder inputs -> " << a.output << "\n";
@@ -49,6 +53,8 @@ void addDataCommand(CLI::App& app, int argc, char** argv) {
   sub->add_option("-o,--output", args->output, "HDF5 output file")->required();
   sub->add_option("--listing", args->listing, "also write a plain-text listing");
   sub->add_option("--variant", args->variant, "model variant")->check(CLI::IsMember({"resolved", "1967-literal"}));
+  sub->add_option("-j,--threads", args->threads, "nodes computed in parallel (default: the machine's cores)")
+      ->check(CLI::PositiveNumber);
   sub->callback([args, argc, argv]() {
     const int rc = runData(*args, argc, argv);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -13,8 +13,9 @@ namespace lvsim {
 namespace {
 
 struct RunArgs {
-  std::string case_file, output, solver, method, breakpoints;
+  std::string case_file, output, solver, method, breakpoints, coefficients;
   double dt = 0, rtol = 0;
+  int threads = 0;  // Data Program in memory: <= 0 = the machine's cores
 };
 
 // Command-line overrides of the case file (recorded in the output's command_line and /config).
@@ -24,6 +25,7 @@ void applyOverrides(const RunArgs& a, RunCase& c) {
   if (a.method == "bdf") c.cvode.method = CvodeMethod::bdf;
   if (a.method == "adams") c.cvode.method = CvodeMethod::adams;
   if (c.cvode.method == CvodeMethod::adams) c.cvode.stald = false;  // STALD is a BDF option
+  if (!a.coefficients.empty()) c.coefficients = a.coefficients;
   if (a.dt > 0) c.rkg.dt = a.dt;
   if (a.rtol > 0) c.cvode.rtol = a.rtol;
   if (a.breakpoints == "ignore") c.cvode.breakpoints = BreakpointPolicy::ignore;
@@ -98,7 +100,7 @@ int runCase(const RunArgs& a, int argc, char** argv) {
   try {
     RunCase c = readRunCase(a.case_file);
     applyOverrides(a, c);
-    RunSetup s = buildRun(c);
+    RunSetup s = buildRun(c, a.threads);
     RunRecorder rec = makeRecorder(*s.model, c.eigen_dt);
     SolverStats stats;
     RunStatusInfo st = c.solver == SolverKind::Cvode ? runCvode(s, rec, stats) : runFixedStep(s, rec, stats);
@@ -106,7 +108,10 @@ int runCase(const RunArgs& a, int argc, char** argv) {
     st.variant = c.variant == Variant::Resolved ? "resolved" : "1967-literal";
     st.impact_law = c.stop.impact == ImpactLaw::Seed ? "seed" : "momentum";
     st.stop_rule = c.solver == SolverKind::Rkg ? toString(c.rkg.rule) : "event";
-    writeRunH5(a.output, rec.record(), stats, st, runCaseAttributes(c), makeProvenance(argc, argv, s.input_files));
+    ProvenanceAttrs prov = makeProvenance(argc, argv, s.input_files);
+    prov["coefficient_file"] = s.coefficient_file;  // "" = the Data Program ran in memory
+    prov["coefficient_content_hash"] = s.coefficient_hash;
+    writeRunH5(a.output, rec.record(), stats, st, runCaseAttributes(c), prov);
     if (!st.ok) {
       std::cerr << "lvsim run: " << a.case_file << ": solver failed: " << st.message << " (partial results in "
                 << a.output << ")\n";
@@ -135,6 +140,9 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   sub->add_option("--method", args->method, "override the CVODE method")->check(CLI::IsMember({"bdf", "adams"}));
   sub->add_option("--dt", args->dt, "RKG step (s)")->check(CLI::PositiveNumber);
   sub->add_option("--rtol", args->rtol, "CVODE relative tolerance")->check(CLI::PositiveNumber);
+  sub->add_option("--coefficients", args->coefficients, "coefficient file of lvsim data (overrides the case's)");
+  sub->add_option("-j,--threads", args->threads, "threads of a Data Program computed in memory (default: all cores)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--breakpoints", args->breakpoints, "CVODE breakpoint policy")
       ->check(CLI::IsMember({"ignore", "stop", "reinit"}));
   sub->callback([args, argc, argv]() {

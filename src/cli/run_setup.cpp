@@ -1,5 +1,6 @@
 #include "cli/run_setup.hpp"
 
+#include "io/coefficient_file.hpp"
 #include "io/errors.hpp"
 #include "io/vehicle_toml.hpp"
 
@@ -7,45 +8,40 @@ namespace lvsim {
 
 namespace {
 
-// The reference trajectory the wind angle is evaluated along: the Data Program's nodes.
-ReferenceTrajectory trajectoryOf(const DataProgramResult& r) {
-  std::vector<double> t, h, V, M, q, chi;
-  for (const PhysicalPoint& p : r.points) {
-    t.push_back(p.t), h.push_back(p.altitude), V.push_back(p.V), M.push_back(p.mach), q.push_back(p.q);
-    chi.push_back(p.chi_c);
-  }
-  return ReferenceTrajectory::fromColumns(t, h, V, M, q, chi);
+// The reference trajectory the wind angle is evaluated along: the vehicle's tables at all its nodes
+// (the values the Data Program reports there), whichever nodes the run's coefficients cover.
+ReferenceTrajectory trajectoryOf(const VehicleDescription& v) {
+  std::vector<double> h, V, M, q, chi;
+  for (double t : v.nodes)
+    h.push_back(v.altitude(t)), V.push_back(v.V(t)), M.push_back(v.mach(t)), q.push_back(v.q(t)), chi.push_back(v.chi_c(t));
+  return ReferenceTrajectory::fromColumns(v.nodes, h, V, M, q, chi);
 }
 
-Table1D windAngle(const RunCase& c, const DataProgramResult& r, std::string& description) {
+Table1D windAngle(const RunCase& c, const VehicleDescription& v, std::string& description) {
   if (c.wind.kind == "none") {
     description = "calm";
-    return Table1D({r.points.front().t}, {0.0});
+    return Table1D({v.nodes.front()}, {0.0});
   }
-  const ReferenceTrajectory traj = trajectoryOf(r);
+  const ReferenceTrajectory traj = trajectoryOf(v);
   const WindSetup setup = buildWindSetup(c.wind, &traj);
   description = setup.description;
   const WindExcitation ex = makeWindExcitation(c.wind, setup, traj);
   // alpha_w at the Data Program nodes (V, chi_c and altitude are linear between them) plus every
   // profile breakpoint crossed (alphaWTable adds them): knots that are breakpoints anyway.
-  std::vector<double> times;
-  for (const PhysicalPoint& p : r.points) times.push_back(p.t);
-  return ex.alphaWTable(times);
+  return ex.alphaWTable(v.nodes);
 }
 
 }  // namespace
 
-RunSetup buildRun(const RunCase& c) {
+RunSetup buildRun(const RunCase& c, int threads) {
   RunSetup s;
   s.run_case = c;
   const std::string& vehicle_file = c.vehicle;  // readRunCase resolved it against the case file
   s.input_files = {c.file, vehicle_file};
   const VehicleDescription v = readVehicleToml(vehicle_file);
-  try {
-    s.data = runDataProgram(v, c.variant);
-  } catch (const std::domain_error& e) {
-    throw InputError(vehicle_file, "", 0, e.what());
-  }
+  RunCoefficients rc = runCoefficients(c, v, threads);
+  s.data = std::move(rc.data);
+  s.coefficient_file = rc.file, s.coefficient_hash = rc.content_hash;
   std::vector<double> times;
   for (const Section2& sc : s.data.coefficients) times.push_back(sc.t);
   CoefficientTable table(times, s.data.coefficients, c.interp);
@@ -57,7 +53,7 @@ RunSetup buildRun(const RunCase& c) {
   }
   Table1D alpha_w;
   try {
-    alpha_w = windAngle(c, s.data, s.wind_description);
+    alpha_w = windAngle(c, v, s.wind_description);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {

@@ -14,10 +14,12 @@ struct RunSetup {
   std::unique_ptr<ClosedLoopVehicle> model;
   Eigen::VectorXd y0;
   std::string wind_description;
-  std::vector<std::string> input_files;  // case, vehicle (for provenance)
+  std::vector<std::string> input_files;  // case, vehicle (for provenance; text files)
+  std::string coefficient_file, coefficient_hash;  // io/coefficient_file.hpp RunCoefficients
 };
 
 // Throws InputError naming the case or vehicle file on anything malformed or inconsistent.
-RunSetup buildRun(const RunCase& c);
+// threads: for a Data Program computed in memory (<= 0: the machine's cores).
+RunSetup buildRun(const RunCase& c, int threads = 0);
 
 }  // namespace lvsim

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 
+#include "io/coefficient_file.hpp"
 #include "io/h5file.hpp"
 
 namespace lvsim {
@@ -167,9 +168,12 @@ std::string fieldName(const char* name, int i, int k) {
   return s;
 }
 
-void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov) {
+void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov,
+                        const std::string& content_hash) {
   H5Writer w(path);
   for (const auto& [k, v] : prov) w.setStringAttr("/", k, v);
+  w.setIntAttr("/", "coefficient_schema_version", kCoefficientSchemaVersion);
+  w.setStringAttr("/", "content_hash", content_hash);
   w.setStringAttr("/", "variant", r.variant == Variant::Resolved ? "resolved" : "1967-literal");
   w.setStringAttr("/", "placeholders", joinLines(r.placeholders));
   w.setIntAttr("/", "n_placeholders", static_cast<std::int64_t>(r.placeholders.size()));

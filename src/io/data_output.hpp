@@ -15,7 +15,10 @@ using ProvenanceAttrs = std::map<std::string, std::string>;
 // Dataset name of one Section 2 field: "G_tl_1", "Gbar_sl_12", "U_t".
 std::string fieldName(const char* name, int i, int k);
 
-void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov);
+// content_hash: coefficientContentHash of the inputs (io/coefficient_file.hpp); the file is then
+// a coefficient file that `lvsim run` reads (schema version kCoefficientSchemaVersion).
+void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov,
+                        const std::string& content_hash);
 void writeDataProgramListing(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov);
 
 }  // namespace lvsim

@@ -23,6 +23,7 @@ struct InitialState {
 struct RunCase {
   std::string file;                 // the case file itself
   std::string vehicle;              // vehicle TOML, resolved against the case file's directory
+  std::string coefficients;         // coefficient file of `lvsim data`, resolved ("" = Data Program in memory)
   Variant variant = Variant::Resolved;
   Interp interp = Interp::Linear;   // coefficient interpolation in time
   double t0 = 0, t_final = 0;       // s; t_final <= 0: the last vehicle node

@@ -1,6 +1,7 @@
 #pragma once
 // The Launch Vehicle Data Program (seed Appendix C): from a vehicle description, every Section 2
 // coefficient and both Appendix B cascade sets (free gimbal, gimbal held) at each time node.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,9 +30,25 @@ struct DataProgramResult {
 // Evaluates the description at t (tables, slosh, modes, aero integrals, bending moment).
 PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t);
 
-// Runs the Data Program at every node. Throws std::domain_error naming the time and what failed
-// (singular slosh pivot, mass matrix not positive definite in the resolved variant ...).
-DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant);
+// The beam model at t: the structure plus the liquid columns (bending.model = "beam").
+struct BeamModel;
+BeamModel beamModelAt(const VehicleDescription& v, double t);
+
+struct DataProgramOptions {
+  // Only the nodes covering [t_begin, t_end] (the last node at or before t_begin to the first at or
+  // after t_end); the default window takes every node.
+  double t_begin = -std::numeric_limits<double>::infinity();
+  double t_end = std::numeric_limits<double>::infinity();
+  int threads = 1;  // nodes computed in parallel; <= 0: defaultThreadCount(). Output identical for any count.
+};
+
+// The machine's hardware threads (at least 1).
+int defaultThreadCount();
+
+// Runs the Data Program at the nodes of the window. Throws std::domain_error naming the time and
+// what failed (singular slosh pivot, mass matrix not positive definite in the resolved variant ...);
+// with several failing nodes, the earliest.
+DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant, const DataProgramOptions& options = {});
 
 // Aero integrals of a normal-force distribution dC_Nalpha/dx (piecewise linear on x) against mode
 // shapes (exact Gauss quadrature for cubic Hermite shapes): fills C_Nbl, C_mbl, C_Abl, C_bl, C_dbl.
