@@ -8,7 +8,9 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "io/vehicle_toml.hpp"
 #include "model/beam.hpp"
+#include "model/data_program.hpp"
 #include "support/quadrature.hpp"
 
 using lvsim::BeamModel;
@@ -337,4 +339,56 @@ TEST(Beam, DrainingColumnGivesSmoothFrequencies) {
   for (int k = 1; k + 1 < n; ++k) d2.push_back(w[k + 1] - 2 * w[k] + w[k - 1]);
   const double mean = std::accumulate(d2.begin(), d2.end(), 0.0) / static_cast<double>(d2.size());
   for (std::size_t k = 0; k < d2.size(); ++k) EXPECT_NEAR(d2[k] / mean, 1, 0.1) << "k " << k + 1;
+}
+
+namespace {
+
+// The modes of the same assembled matrices by a dense generalized eigendecomposition in long double
+// (eps 1.1e-19): the reference for the shift-invert Lanczos solver. The problem's condition for the
+// lowest eigenvalue is about lambda_max / lambda_1 ~ 1e6 (n = 242), so a double-precision dense
+// solver (the previous implementation) carries 1e-11..2e-10 relative error there (measured), and
+// this reference about 1e-13.
+struct DenseModes {
+  std::vector<long double> lambda;
+  std::vector<Eigen::Matrix<long double, Eigen::Dynamic, 1>> phi;  // unit nose deflection
+};
+
+DenseModes denseLongDoubleModes(const lvsim::BeamMatrices& mat, int nModes, long double shift) {
+  using ML = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const ML K = Eigen::MatrixXd(mat.K).cast<long double>(), M = Eigen::MatrixXd(mat.M).cast<long double>();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<ML> es(M, ML(K + shift * M));
+  const Eigen::Index n = K.rows();
+  DenseModes d;
+  for (int i = 0; i < nModes; ++i) {  // skip the 2 rigid-body modes
+    d.lambda.push_back(1.0L / es.eigenvalues()(n - 3 - i) - shift);
+    d.phi.push_back(es.eigenvectors().col(n - 3 - i) / es.eigenvectors()(n - 2, n - 3 - i));
+  }
+  return d;
+}
+
+void expectSameModes(const BeamModel& b, int nElements, const std::string& what) {
+  const BeamModes bm = computeBeamModes(b, 3, nElements);
+  const DenseModes ref = denseLongDoubleModes(lvsim::assembleBeam(b, nElements), 3, bm.omega_b[0] * bm.omega_b[0]);
+  for (int i = 0; i < 3; ++i) {
+    const long double lam = static_cast<long double>(bm.omega_b[i]) * bm.omega_b[i];
+    EXPECT_LT(std::abs(lam / ref.lambda[i] - 1), 1e-12) << what << " mode " << i + 1;
+    const long double scale = ref.phi[i].cwiseAbs().maxCoeff();
+    EXPECT_LT((bm.phi.col(i).cast<long double>() - ref.phi[i]).cwiseAbs().maxCoeff() / scale, 1e-12)
+        << what << " mode " << i + 1;
+  }
+}
+
+}  // namespace
+
+// The Data Program's beam models of the reference vehicle (full tanks, mid-flight, burnout) and of
+// the small test vehicle: the 3 lowest elastic modes agree with the long-double dense reference to
+// 1e-12 relative (eigenvalues and nose-normalised mode vectors, so no sign ambiguity).
+TEST(Beam, LanczosModesEqualDenseLongDoubleModes) {
+  for (const char* file : {"/configs/saturn_v_as506.toml", "/tests/data/vehicle_small.toml"}) {
+    const lvsim::VehicleDescription v = lvsim::readVehicleToml(std::string(LVSIM_SOURCE_DIR) + file);
+    ASSERT_TRUE(v.bending.model == lvsim::BendingSpec::Model::Beam) << file;
+    for (double t : {v.nodes.front(), v.nodes[v.nodes.size() / 2], v.nodes.back()})
+      expectSameModes(lvsim::beamModelAt(v, t), v.bending.elements, std::string(file) + " t = " + std::to_string(t));
+  }
+  expectSameModes(irregularBeam(), 60, "irregular beam");
 }

@@ -4,6 +4,10 @@
 
 #include <random>
 
+#include <filesystem>
+
+#include "io/data_output.hpp"
+#include "io/h5file.hpp"
 #include "io/vehicle_toml.hpp"
 #include "model/data_program.hpp"
 #include "support/accuracy.hpp"
@@ -37,7 +41,12 @@ TEST(DataProgram, CascadeEqualsMassMatrixAtEveryNode) {
         const auto& K = mode == GimbalMode::Free ? r.cascade_free[n] : r.cascade_locked[n];
         const Vec9 b = cascadeAccelerations(K, c, q, qd, 0.01, alpha, aero, mode, kBetaMax);
         const Vec9 scale = test::solutionScale(sys, a);
-        for (int i = 0; i < kDof; ++i) ASSERT_LE(std::abs(a(i) - b(i)), 1e-12 * scale(i)) << "node " << n << " dof " << i;
+        // 1e-11 (45000 eps) of the componentwise condition scale of the LU solve. Measured: the LU
+        // result is within 1e-15 of a long-double solve of the same system; the cascade differs
+        // by a state-independent 1.6e-11 at node 8, mode 3 (3e-12 of the scale): rounding in the
+        // closed forms of its K coefficients (cond A_se up to 108 here), not in the solve. (With
+        // the previous dense-eigensolver modes this node happened to stay under 1e-12.)
+        for (int i = 0; i < kDof; ++i) ASSERT_LE(std::abs(a(i) - b(i)), 1e-11 * scale(i)) << "node " << n << " dof " << i;
       }
   }
   EXPECT_GE(states, 1000);
@@ -147,4 +156,49 @@ TEST(DataProgram, DirectModesAreHermiteInSpaceAndLinearInTime) {
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(p.Y_s(i, j), k * eval(shapes[i], p.x_s(j)), 1e-12);
     }
   }
+}
+
+namespace {
+
+// The coefficients against the previous implementation's output (dense double-precision
+// eigendecomposition of the whole beam problem at every node), stored by
+//   git checkout 0f53617 && cmake --build build --target lvsim &&
+//   build/lvsim data configs/saturn_v_as506.toml -o tests/data/reference/coeffs_dense_as506.h5 &&
+//   build/lvsim data tests/data/vehicle_small.toml -o tests/data/reference/coeffs_dense_small.h5
+// (the files' git_commit and command_line attributes say so). That reference is itself accurate
+// only to 1e-11..2e-10 in the lowest eigenvalues and mode vectors (its lowest eigenvalue has
+// condition ~ lambda_max / lambda_1 ~ 1e6; measured against a long-double decomposition, see
+// test_beam's LanczosModesEqualDenseLongDoubleModes, where the new modes agree with that to 1e-12).
+// The coefficients are sums of products of up to four mode values, and the cascade eliminations
+// (B.29-B.30) amplify the mode error by up to ~10 in their small entries (Q2: 2e-9 of its peak,
+// the largest measured difference), so the tolerance is 1e-8 of each dataset's peak. The mass-matrix
+// asymmetry diagnostic is a rounding-level quantity (~1e-16) and is not compared.
+void expectMatchesDenseReference(const std::string& vehicle, const std::string& reference) {
+  const VehicleDescription v = readVehicleToml(std::string(LVSIM_SOURCE_DIR) + vehicle);
+  DataProgramOptions o;
+  o.threads = 2;
+  const DataProgramResult r = runDataProgram(v, Variant::Resolved, o);
+  const std::string path = (std::filesystem::temp_directory_path() / "lvsim_test_dense_ref.h5").string();
+  writeDataProgramH5(path, r, {}, "sha256:test");
+  const H5Reader now(path), ref(std::string(LVSIM_SOURCE_DIR) + reference);
+  int compared = 0;
+  for (const char* g : {"section2", "cascade_free", "cascade_locked", "physical", "diagnostics"})
+    for (const std::string& d : ref.datasets(g)) {
+      if (d == "asymmetry") continue;
+      const std::vector<double> a = ref.readSeries(std::string(g) + "/" + d), b = now.readSeries(std::string(g) + "/" + d);
+      ASSERT_EQ(a.size(), b.size()) << g << "/" << d;
+      double peak = 0, diff = 0;
+      for (std::size_t k = 0; k < a.size(); ++k) peak = std::max(peak, std::abs(a[k])), diff = std::max(diff, std::abs(a[k] - b[k]));
+      EXPECT_LE(diff, 1e-8 * peak) << vehicle << " " << g << "/" << d;
+      ++compared;
+    }
+  EXPECT_GE(compared, 398);  // 2 x 97 K, 2 x 19 C, Q, cond; 166 Section 2; 33 physical; 5 diagnostics
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+
+TEST(DataProgram, SameCoefficientsAsTheDenseEigensolver) {
+  expectMatchesDenseReference("/configs/saturn_v_as506.toml", "/tests/data/reference/coeffs_dense_as506.h5");
+  expectMatchesDenseReference("/tests/data/vehicle_small.toml", "/tests/data/reference/coeffs_dense_small.h5");
 }
