@@ -442,7 +442,7 @@ RunCase readRunCase(const std::string& file) {
   RunCase rc;
   rc.file = file;
   rc.vehicle = existingFile(root, "vehicle");
-  if (root.has("coefficients")) rc.coefficients = existingFile(root, "coefficients");
+  if (root.has("coefficient_file")) rc.coefficients = existingFile(root, "coefficient_file");
   rc.variant = pick(root, "variant", kVariant, Variant::Resolved);
   rc.interp = pick(root, "interp", kInterp, Interp::Linear);
   readTimes(root, rc);
@@ -466,7 +466,7 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   std::map<std::string, std::string> a;
   a["case.file"] = c.file;
   a["vehicle"] = c.vehicle;
-  a["coefficients"] = c.coefficients;
+  a["coefficient_file"] = c.coefficients;
   a["variant"] = nameOf(kVariant, c.variant);
   a["interp"] = nameOf(kInterp, c.interp);
   a["t0"] = text(c.t0);

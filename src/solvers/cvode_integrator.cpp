@@ -110,7 +110,9 @@ struct CvodeIntegrator::Impl {
   std::string callback_error;           // exception text or non-finite report from a callback
   std::string cvode_error;              // CVODE's last error message
   double t_nonfinite = -std::numeric_limits<double>::infinity();  // last non-finite rhs time
-  double t_start = 0, t_last = 0, wall_s = 0, cpu_s = 0;
+  double t_start = 0, t_last = 0;
+  std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();  // segment start
+  std::clock_t cpu0 = std::clock();
 
   Impl(HybridOde& m, const CvodeOptions& o) : model(m), opt(o), n(m.size()) {}
   ~Impl() {
@@ -344,7 +346,8 @@ void CvodeIntegrator::reinit(double t, const Eigen::VectorXd& y) {
   check(CVodeReInit(d.mem, t, d.y), "CVodeReInit");
   d.updateRoots();
   d.t_start = d.t_last = t;
-  d.wall_s = d.cpu_s = 0;
+  d.wall0 = std::chrono::steady_clock::now();
+  d.cpu0 = std::clock();
   steps_since_output_ = 0;
 }
 
@@ -357,12 +360,8 @@ CvodeReturn CvodeIntegrator::step(double tout, double& t, Eigen::VectorXd& y) {
   d.callback_error.clear();
   d.cvode_error.clear();
   const long nst_before = numSteps();
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::clock_t cpu0 = std::clock();
   sunrealtype tret = d.t_last;
   const int flag = CVode(d.mem, tout, d.y, &tret, CV_ONE_STEP);
-  d.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-  d.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (flag < 0) {
     std::string detail = d.callback_error;
     if (!d.cvode_error.empty()) detail += (detail.empty() ? "" : "; ") + d.cvode_error;
@@ -417,6 +416,20 @@ double CvodeIntegrator::lastStep() const {
   return h;
 }
 
+CvodeIntegrator::StepCounters CvodeIntegrator::stepCounters() const {
+  void* m = impl_->mem;
+  StepCounters c;
+  CVodeGetNumSteps(m, &c.steps);
+  CVodeGetNumRhsEvals(m, &c.rhs_evals);
+  CVodeGetNumLinRhsEvals(m, &c.rhs_evals_ls);
+  CVodeGetNumJacEvals(m, &c.jac_evals);
+  CVodeGetNumErrTestFails(m, &c.err_test_fails);
+  CVodeGetNumNonlinSolvConvFails(m, &c.nonlin_conv_fails);
+  CVodeGetLastOrder(m, &c.order);
+  CVodeGetLastStep(m, &c.h);
+  return c;
+}
+
 StatMap CvodeIntegrator::segmentStats() const {
   const Impl& d = *impl_;
   void* m = d.mem;
@@ -447,8 +460,8 @@ StatMap CvodeIntegrator::segmentStats() const {
   s["initial_step"] = h0;
   s["t_start"] = d.t_start;
   s["t_end"] = d.t_last;
-  s["wall_time_s"] = d.wall_s;
-  s["cpu_time_s"] = d.cpu_s;
+  s["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - d.wall0).count();
+  s["cpu_time_s"] = static_cast<double>(std::clock() - d.cpu0) / CLOCKS_PER_SEC;
   return s;
 }
 

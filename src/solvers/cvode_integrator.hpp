@@ -93,8 +93,17 @@ class CvodeIntegrator {
   long numSteps() const;  // in this segment
   double currentTime() const;  // CVODE's internal time t_n (the end of the last step)
   double lastStep() const;
-  // CVODE's counters of this segment under snake_case keys, plus t_start, t_end, wall/cpu time.
+  // CVODE's counters of this segment under snake_case keys, plus t_start, t_end, wall/cpu time
+  // (of the segment: from its (re)initialisation to this call, the driver's work included; the
+  // clock is read here, not at every step).
   StatMap segmentStats() const;
+  // The counters a per-step report needs, without the map, the clocks or any allocation.
+  struct StepCounters {
+    long steps = 0, rhs_evals = 0, rhs_evals_ls = 0, jac_evals = 0, err_test_fails = 0, nonlin_conv_fails = 0;
+    int order = 0;
+    double h = 0;
+  };
+  StepCounters stepCounters() const;
   // A failure at t (default: CVODE's current time) with the worst weighted local errors. If the
   // rhs returned non-finite values at or after the current time, the detail says so.
   SolverFailure failure(const std::string& flag, const std::string& detail) const;

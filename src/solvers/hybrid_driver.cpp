@@ -76,6 +76,8 @@ class Run {
   std::unique_ptr<CvodeIntegrator> integ_;
   bool segment_open_ = false, done_ = false;
   long last_nst_ = 0;
+  CvodeIntegrator::StepCounters closed_;  // totals of the closed segments, for reportStep
+  size_t closed_totals_for_ = static_cast<size_t>(-1);  // segment count closed_ was computed at
   double t_cur_ = 0, t_last_sample_ = -std::numeric_limits<double>::infinity();
   Eigen::VectorXd y_cur_;
   std::deque<double> recent_events_;
@@ -129,23 +131,29 @@ void Run::reportStep() {
   if (nst == last_nst_) return;
   last_nst_ = nst;
   if (!obs_) return;
-  const StatMap seg = integ_->segmentStats();
-  auto cum = [&](const char* k) {
-    auto it = res_.stats.total.find(k);
-    return static_cast<long>(seg.at(k) + (it == res_.stats.total.end() ? 0.0 : it->second));
-  };
+  // Cumulative counts: the closed segments' totals (refreshed when a segment closes) plus this one's.
+  if (closed_totals_for_ != res_.stats.segments.size()) {
+    const auto total = [&](const char* k) {
+      auto it = res_.stats.total.find(k);
+      return it == res_.stats.total.end() ? 0L : static_cast<long>(it->second);
+    };
+    closed_ = {total("steps"), total("rhs_evals"), total("rhs_evals_ls"), total("jac_evals"), total("err_test_fails"),
+               total("nonlin_conv_fails"), 0, 0};
+    closed_totals_for_ = res_.stats.segments.size();
+  }
+  const CvodeIntegrator::StepCounters seg = integ_->stepCounters();
   StepInfo s;
   s.t = integ_->currentTime();
-  s.h = seg.at("last_step");
-  s.order = static_cast<int>(seg.at("last_order"));
+  s.h = seg.h;
+  s.order = seg.order;
   s.mode = model_.mode();
   s.segment = static_cast<int>(res_.stats.segments.size());
-  s.steps = cum("steps");
-  s.rhs_evals = cum("rhs_evals");
-  s.rhs_evals_ls = cum("rhs_evals_ls");
-  s.jac_evals = cum("jac_evals");
-  s.err_test_fails = cum("err_test_fails");
-  s.nonlin_conv_fails = cum("nonlin_conv_fails");
+  s.steps = closed_.steps + seg.steps;
+  s.rhs_evals = closed_.rhs_evals + seg.rhs_evals;
+  s.rhs_evals_ls = closed_.rhs_evals_ls + seg.rhs_evals_ls;
+  s.jac_evals = closed_.jac_evals + seg.jac_evals;
+  s.err_test_fails = closed_.err_test_fails + seg.err_test_fails;
+  s.nonlin_conv_fails = closed_.nonlin_conv_fails + seg.nonlin_conv_fails;
   obs_->step(s);
 }
 
