@@ -94,15 +94,16 @@ target_link_libraries(lvsim PRIVATE lvsim_cli)
 
 enable_testing()
 include(GoogleTest)
-# ctest labels: unit (GoogleTest programs), cli (command-level scripts), and slow for the tests that
+# ctest labels: unit (GoogleTest programs), cli (command-level scripts), or slow for the tests that
 # run the reference vehicle's flight or many runs; the sanitizer pass leaves the slow ones out
 # (scripts/test.sh --sanitize).
+# A test gets one label (gtest_discover_tests would split a list into property names).
 set(LVSIM_SLOW_TESTS test_trim_reference test_arkode check_study check_study_reference check_cross_validation)
 function(lvsim_label name kind out)
   if(name IN_LIST LVSIM_SLOW_TESTS)
-    set(${out} "${kind};slow" PARENT_SCOPE)
+    set(${out} slow PARENT_SCOPE)
   else()
-    set(${out} "${kind}" PARENT_SCOPE)
+    set(${out} ${kind} PARENT_SCOPE)
   endif()
 endfunction()
 file(GLOB LVSIM_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
