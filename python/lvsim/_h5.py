@@ -138,3 +138,18 @@ def flag_meanings(ds) -> dict:
 def python_name(name: str) -> str:
     """A variable name usable as a Python attribute: 'F_pg.x1' -> 'F_pg_x1'."""
     return name.replace(".", "_")
+
+
+def open_group(path, kind: str, group: str):
+    """The netCDF-4 group `group` of a file of `kind` as an xarray Dataset on its named dimensions
+    (loaded, the file closed), with the root attributes as its attrs."""
+    import xarray as xr  # the readers that need it import it too; _h5 itself stays on h5py
+
+    path = str(path)
+    with open_h5(path) as f:
+        require_kind(f, path, kind)
+        root = attrs(f)
+    with xr.open_dataset(path, group=group, engine="h5netcdf") as ds:
+        out = ds.load()
+    out.attrs.update(root)
+    return out
