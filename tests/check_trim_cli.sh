@@ -56,16 +56,7 @@ assert worst <= 1e-10, worst
 print("run --init trim: max |ydot(t0)| =", worst)
 PY
 
-expect_error() {  # expect_error NAME FRAGMENT... -- ARGS: exit 2, one line with every fragment, no file
-  local name=$1; shift; local frags=()
-  while [ "$1" != "--" ]; do frags+=("$1"); shift; done; shift
-  rm -f "$tmp/bad.h5"
-  "$lvsim" "$@" -o "$tmp/bad.h5" > /dev/null 2> "$tmp/err"; local rc=$?
-  [ $rc -eq 2 ] || fail "$name: exit $rc (expected 2): $(cat "$tmp/err")"
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "$name: message is not one line: $(cat "$tmp/err")"
-  for f in "${frags[@]}"; do grep -qF -- "$f" "$tmp/err" || fail "$name: no '$f' in: $(cat "$tmp/err")"; done
-  [ ! -e "$tmp/bad.h5" ] && [ -z "$(ls "$tmp" | grep bad.h5)" ] || fail "$name: an output file was left"
-}
+source "$src/tests/support/expect_error.sh"
 expect_error "time outside the span" "--times" "t = 500 s" "outside" -- trim "$case" --times 40,500
 expect_error "singular trim" "--kind full" "t = 0 s" "singular" "Y is undetermined" -- \
   trim "$src/tests/data/case_small.toml" --kind full
