@@ -126,11 +126,12 @@ foreach(script ${LVSIM_SCRIPT_TESTS})
 endforeach()
 
 if(LVSIM_FUZZ)
-  # Only the readers and what they call (the model, for the Data Program on small vehicles): no
-  # solvers, no HDF5 writers - the sanitized build is the slow part of CI's fuzz slice.
+  # Only the readers and what they call (the model for the Data Program on small vehicles, the
+  # simulation layer for the integrator and ARKODE table names the case reader checks): no HDF5
+  # writers - the sanitized build is the slow part of CI's fuzz slice.
   add_library(lvsim_fuzz_readers STATIC src/io/errors.cpp src/io/input_limits.cpp src/io/number.cpp
     src/io/run_case.cpp src/io/toml_section.cpp src/io/units.cpp src/io/vehicle_toml.cpp src/io/wind_io.cpp)
-  target_link_libraries(lvsim_fuzz_readers PUBLIC lvsim_model tomlplusplus::tomlplusplus)
+  target_link_libraries(lvsim_fuzz_readers PUBLIC lvsim_sim tomlplusplus::tomlplusplus)
   file(GLOB LVSIM_FUZZ_SRC CONFIGURE_DEPENDS fuzz/fuzz_*.cpp)
   foreach(src ${LVSIM_FUZZ_SRC})
     get_filename_component(name ${src} NAME_WE)

@@ -11,7 +11,6 @@
 #include "io/toml_section.hpp"
 #include "model/format.hpp"
 #include "io/errors.hpp"
-#include "io/toml_section.hpp"
 #include "io/vehicle_toml.hpp"
 
 namespace lvsim {
