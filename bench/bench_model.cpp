@@ -2,9 +2,9 @@
 // cascade, the cascade coefficients, and one Data Program node. Run: build/bench_model.
 #include <benchmark/benchmark.h>
 
-#include "io/vehicle_toml.hpp"
-#include "model/closed_loop.hpp"
-#include "model/data_program.hpp"
+#include "lvsim/io/vehicle_toml.hpp"
+#include "lvsim/model/closed_loop.hpp"
+#include "lvsim/model/data_program.hpp"
 #include "../tests/support/closed_loop_vehicle.hpp"
 
 using namespace lvsim;

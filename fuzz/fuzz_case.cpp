@@ -2,7 +2,7 @@
 // resource limits). The scratch directory holds vehicle_small.toml, so `vehicle = "vehicle_small.toml"`
 // resolves and the reader gets past the file checks.
 #include "fuzz/fuzz_input.hpp"
-#include "io/run_case.hpp"
+#include "lvsim/io/run_case.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = lvsim::fuzz::writeInput(data, size, "case.toml");

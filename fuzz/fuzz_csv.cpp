@@ -2,8 +2,8 @@
 // (readCsvColumn) and the unit-header readers of measured wind profiles and trajectories - on the
 // same input.
 #include "fuzz/fuzz_input.hpp"
-#include "io/toml_section.hpp"
-#include "io/wind_io.hpp"
+#include "lvsim/io/toml_section.hpp"
+#include "lvsim/io/wind_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = lvsim::fuzz::writeInput(data, size, "input.csv");

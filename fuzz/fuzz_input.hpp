@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "io/errors.hpp"
+#include "lvsim/io/errors.hpp"
 
 namespace lvsim::fuzz {
 

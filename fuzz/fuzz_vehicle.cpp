@@ -2,8 +2,8 @@
 // vehicles, the Data Program on what it accepted (a value the reader lets through must not make
 // a coefficient inf or NaN: runDataProgram reports that as std::domain_error).
 #include "fuzz/fuzz_input.hpp"
-#include "io/vehicle_toml.hpp"
-#include "model/data_program.hpp"
+#include "lvsim/io/vehicle_toml.hpp"
+#include "lvsim/model/data_program.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = lvsim::fuzz::writeInput(data, size, "vehicle.toml");

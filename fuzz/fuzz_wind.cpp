@@ -1,7 +1,7 @@
 // libFuzzer harness: the wind files - the synthetic / reversed-shear data file (every envelope,
 // built into a profile at a fixed reference altitude) and the [wind] table of a case file.
 #include "fuzz/fuzz_input.hpp"
-#include "io/wind_io.hpp"
+#include "lvsim/io/wind_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = lvsim::fuzz::writeInput(data, size, "wind.toml");

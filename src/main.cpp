@@ -1,3 +1,3 @@
-#include "cli/app.hpp"
+#include "lvsim/cli/app.hpp"
 
 int main(int argc, char** argv) { return lvsim::runCli(argc, argv); }

@@ -1,18 +1,18 @@
-#include "cli/app.hpp"
+#include "lvsim/cli/app.hpp"
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "cli/cmd_compare.hpp"
-#include "cli/cmd_data.hpp"
-#include "cli/cmd_linearize.hpp"
-#include "cli/cmd_run.hpp"
-#include "cli/cmd_trim.hpp"
-#include "cli/cmd_study.hpp"
-#include "cli/cmd_wind.hpp"
-#include "io/errors.hpp"
-#include "io/output_file.hpp"
-#include "cli/verbosity.hpp"
+#include "lvsim/cli/cmd_compare.hpp"
+#include "lvsim/cli/cmd_data.hpp"
+#include "lvsim/cli/cmd_linearize.hpp"
+#include "lvsim/cli/cmd_run.hpp"
+#include "lvsim/cli/cmd_trim.hpp"
+#include "lvsim/cli/cmd_study.hpp"
+#include "lvsim/cli/cmd_wind.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_file.hpp"
+#include "lvsim/cli/verbosity.hpp"
 #include "lvsim/version.hpp"
 
 namespace lvsim {

@@ -1,12 +1,12 @@
-#include "cli/cmd_compare.hpp"
+#include "lvsim/cli/cmd_compare.hpp"
 
 #include <iostream>
 #include <memory>
 
-#include "cli/provenance.hpp"
-#include "cli/validators.hpp"
-#include "io/errors.hpp"
-#include "cli/verbosity.hpp"
+#include "lvsim/cli/validators.hpp"
+#include "lvsim/cli/verbosity.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_provenance.hpp"
 
 namespace lvsim {
 

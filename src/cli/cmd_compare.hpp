@@ -3,7 +3,7 @@
 #include <optional>
 #include <ostream>
 
-#include "io/compare.hpp"
+#include "lvsim/io/compare.hpp"
 
 namespace lvsim {
 

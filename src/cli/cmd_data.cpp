@@ -1,12 +1,12 @@
-#include "cli/cmd_data.hpp"
+#include "lvsim/cli/cmd_data.hpp"
 
 #include <iostream>
 #include <memory>
 
-#include "cli/provenance.hpp"
-#include "cli/verbosity.hpp"
-#include "io/errors.hpp"
-#include "io/vehicle_toml.hpp"
+#include "lvsim/cli/verbosity.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_provenance.hpp"
+#include "lvsim/io/vehicle_toml.hpp"
 
 namespace lvsim {
 

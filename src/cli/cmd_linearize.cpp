@@ -1,14 +1,14 @@
-#include "cli/cmd_linearize.hpp"
+#include "lvsim/cli/cmd_linearize.hpp"
 
 #include <iostream>
 #include <memory>
 
-#include "cli/cmd_trim.hpp"
-#include "cli/provenance.hpp"
-#include "cli/run_setup.hpp"
-#include "io/errors.hpp"
-#include "io/linear_output.hpp"
-#include "model/format.hpp"
+#include "lvsim/cli/cmd_trim.hpp"
+#include "lvsim/cli/run_report.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/linear_output.hpp"
+#include "lvsim/io/output_provenance.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 
@@ -37,6 +37,7 @@ int runLinearize(const LinearizeArgs& a, int argc, char** argv) {
     checkGrid(a);
     const RunCase c = readRunCase(a.case_file);
     RunSetup s = buildRun(c);
+    printWarnings(std::cerr, "linearize", s);
     if (s.model->layout().actuator < 0)
       throw InputError(a.case_file, "control.actuator", 0, "linearize breaks the loop at beta_c, the actuator's input: it needs control.actuator = true");
     std::vector<double> nodes;

@@ -1,17 +1,16 @@
-#include "cli/cmd_run.hpp"
+#include "lvsim/cli/cmd_run.hpp"
 
 #include <cmath>
 #include <iostream>
 #include <memory>
 
-#include "cli/provenance.hpp"
-#include "cli/run_report.hpp"
-#include "cli/run_setup.hpp"
-#include "cli/verbosity.hpp"
-#include "io/errors.hpp"
-#include "io/run_output.hpp"
-#include "sim/simulate.hpp"
-#include "sim/trim.hpp"
+#include "lvsim/cli/run_report.hpp"
+#include "lvsim/cli/verbosity.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_provenance.hpp"
+#include "lvsim/io/run_setup.hpp"
+#include "lvsim/sim/simulate.hpp"
+#include "lvsim/sim/trim.hpp"
 
 namespace lvsim {
 
@@ -77,6 +76,7 @@ int runCase(const RunArgs& a, int argc, char** argv) {
     RunCase c = readRunCase(a.case_file);
     applyOverrides(a, c);
     RunSetup s = buildRun(c);
+    printWarnings(std::cerr, "run", s);
     if (a.list_states) {
       printStateList(std::cout, *s.model);
       return kExitOk;
@@ -89,10 +89,7 @@ int runCase(const RunArgs& a, int argc, char** argv) {
       run = simulate(s, c, &progress);
     }
     const RunStatusInfo& st = run.status;
-    std::map<std::string, std::string> config = runCaseAttributes(c);
-    ProvenanceAttrs prov = makeProvenance(argc, argv, s.input_files);
-    addResolvedAttributes(s, config, prov);
-    writeRunH5(a.output, run.record, run.solution.stats, st, config, prov);
+    writeRunFile(a.output, s, run, makeProvenance(argc, argv, s.input_files));
     if (!st.ok) {
       std::cerr << "lvsim run: " << a.case_file << ": solver failed: " << st.message << " (partial results in "
                 << a.output << ")\n";

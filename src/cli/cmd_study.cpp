@@ -1,4 +1,4 @@
-#include "cli/cmd_study.hpp"
+#include "lvsim/cli/cmd_study.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -9,12 +9,11 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/provenance.hpp"
-#include "cli/run_setup.hpp"
-#include "io/errors.hpp"
-#include "study/study_file.hpp"
-#include "model/format.hpp"
-#include "study/study_run.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_provenance.hpp"
+#include "lvsim/model/format.hpp"
+#include "lvsim/study/study_file.hpp"
+#include "lvsim/study/study_run.hpp"
 
 namespace lvsim {
 

@@ -1,14 +1,14 @@
-#include "cli/cmd_trim.hpp"
+#include "lvsim/cli/cmd_trim.hpp"
 
 #include <cmath>
 #include <iostream>
 #include <memory>
 
-#include "cli/provenance.hpp"
-#include "cli/run_setup.hpp"
-#include "io/errors.hpp"
-#include "io/trim_output.hpp"
-#include "model/format.hpp"
+#include "lvsim/cli/run_report.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_provenance.hpp"
+#include "lvsim/io/trim_output.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 
@@ -25,6 +25,7 @@ int runTrim(const TrimArgs& a, int argc, char** argv) {
   try {
     const RunCase c = readRunCase(a.case_file);
     RunSetup s = buildRun(c);
+    printWarnings(std::cerr, "trim", s);
     std::vector<double> nodes;
     for (const Section2& sc : s.data.coefficients) nodes.push_back(sc.t);
     const std::vector<double> times = frozenTimes(a.case_file, nodes, a.times, a.every);

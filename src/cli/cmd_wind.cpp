@@ -1,20 +1,20 @@
-#include "cli/cmd_wind.hpp"
+#include "lvsim/cli/cmd_wind.hpp"
 
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
 
-#include "cli/provenance.hpp"
-#include "cli/validators.hpp"
-#include "io/errors.hpp"
-#include "io/input_limits.hpp"
-#include "io/output_file.hpp"
-#include "cli/verbosity.hpp"
-#include "io/h5file.hpp"
-#include "io/vehicle_toml.hpp"
-#include "io/wind_io.hpp"
-#include "model/format.hpp"
+#include "lvsim/cli/validators.hpp"
+#include "lvsim/cli/verbosity.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/h5file.hpp"
+#include "lvsim/io/input_limits.hpp"
+#include "lvsim/io/output_file.hpp"
+#include "lvsim/io/output_provenance.hpp"
+#include "lvsim/io/vehicle_toml.hpp"
+#include "lvsim/io/wind_io.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "cli/run_report.hpp"
+#include "lvsim/cli/run_report.hpp"
 
 #include <unistd.h>
 
@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "cli/verbosity.hpp"
-#include "model/format.hpp"
+#include "lvsim/cli/verbosity.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 
@@ -31,12 +31,8 @@ void warnPlaceholders(std::ostream& os, const RunSetup& s) {
     for (const std::string& p : s.placeholders) os << "lvsim run:   placeholder: " << p << "\n";
 }
 
-void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>& config, ProvenanceAttrs& prov) {
-  config["wind.t_ref_resolved"] = formatNumber(s.wind_t_ref, 17);
-  config["wind.h_ref_resolved"] = formatNumber(s.wind_h_ref, 17);
-  std::string lines;
-  for (const std::string& p : s.placeholders) lines += (lines.empty() ? "" : "\n") + p;
-  prov["placeholders"] = lines;
+void printWarnings(std::ostream& os, const std::string& cmd, const RunSetup& s) {
+  for (const std::string& w : s.warnings) os << "lvsim " << cmd << ": warning: " << w << "\n";
 }
 
 ProgressObserver::ProgressObserver(double t_final, double after)

@@ -7,9 +7,9 @@
 #include <map>
 #include <string>
 
-#include "cli/run_setup.hpp"
-#include "io/data_output.hpp"
-#include "solvers/hybrid_driver.hpp"
+#include "lvsim/io/data_output.hpp"
+#include "lvsim/io/run_setup.hpp"
+#include "lvsim/solvers/hybrid_driver.hpp"
 
 namespace lvsim {
 
@@ -21,9 +21,8 @@ void printStateList(std::ostream& os, const ClosedLoopVehicle& model);
 // and with -v one line per placeholder input.
 void warnPlaceholders(std::ostream& os, const RunSetup& s);
 
-// The resolved wind trigger (wind.t_ref_resolved [s], wind.h_ref_resolved [m]; "nan" where the
-// case has none) into /config, the placeholder list into the root attribute `placeholders`.
-void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>& config, ProvenanceAttrs& prov);
+// The setup's warnings (RunSetup::warnings), one line each on `os`: "lvsim CMD: warning: ...".
+void printWarnings(std::ostream& os, const std::string& cmd, const RunSetup& s);
 
 // A progress line "lvsim run: t = 12.3 / 160 s, wall 4.2 s" on stderr, rewritten in place at most
 // once a second once the run has taken `after` wall seconds; printed when stderr is a terminal

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "io/number.hpp"
+#include "lvsim/io/number.hpp"
 
 namespace lvsim {
 

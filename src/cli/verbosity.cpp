@@ -1,4 +1,4 @@
-#include "cli/verbosity.hpp"
+#include "lvsim/cli/verbosity.hpp"
 
 namespace lvsim {
 

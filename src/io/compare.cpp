@@ -1,6 +1,6 @@
-#include "io/compare.hpp"
+#include "lvsim/io/compare.hpp"
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 #include <hdf5.h>
 
@@ -13,9 +13,9 @@
 #include <ostream>
 #include <sstream>
 
-#include "io/errors.hpp"
-#include "io/h5file.hpp"
-#include "io/output_file.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/h5file.hpp"
+#include "lvsim/io/output_file.hpp"
 
 namespace lvsim {
 

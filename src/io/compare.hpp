@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "io/data_output.hpp"  // ProvenanceAttrs
+#include "lvsim/io/data_output.hpp"  // ProvenanceAttrs
 
 namespace lvsim {
 

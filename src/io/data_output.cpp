@@ -1,10 +1,10 @@
-#include "io/data_output.hpp"
+#include "lvsim/io/data_output.hpp"
 
 #include <cstdio>
 #include <functional>
 
-#include "io/h5file.hpp"
-#include "io/output_file.hpp"
+#include "lvsim/io/h5file.hpp"
+#include "lvsim/io/output_file.hpp"
 
 namespace lvsim {
 

@@ -4,7 +4,7 @@
 #include <map>
 #include <string>
 
-#include "model/data_program.hpp"
+#include "lvsim/model/data_program.hpp"
 
 namespace lvsim {
 

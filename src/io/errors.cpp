@@ -1,4 +1,4 @@
-#include "io/errors.hpp"
+#include "lvsim/io/errors.hpp"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "io/h5file.hpp"
+#include "lvsim/io/h5file.hpp"
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -11,8 +11,8 @@
 #include <cstring>
 #include <type_traits>
 
-#include "io/errors.hpp"
-#include "io/output_file.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_file.hpp"
 
 namespace lvsim {
 

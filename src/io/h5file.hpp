@@ -17,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/errors.hpp"  // OutputError
+#include "lvsim/io/errors.hpp"  // OutputError
 
 namespace lvsim {
 

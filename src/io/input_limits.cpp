@@ -1,9 +1,9 @@
-#include "io/input_limits.hpp"
+#include "lvsim/io/input_limits.hpp"
 
 #include <filesystem>
 #include <system_error>
 
-#include "io/errors.hpp"
+#include "lvsim/io/errors.hpp"
 
 namespace lvsim {
 

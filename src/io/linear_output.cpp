@@ -1,4 +1,4 @@
-#include "io/linear_output.hpp"
+#include "lvsim/io/linear_output.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "io/h5file.hpp"
+#include "lvsim/io/h5file.hpp"
 
 namespace lvsim {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "io/data_output.hpp"
-#include "sim/linear.hpp"
+#include "lvsim/io/data_output.hpp"
+#include "lvsim/sim/linear.hpp"
 
 namespace lvsim {
 

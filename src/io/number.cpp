@@ -1,4 +1,4 @@
-#include "io/number.hpp"
+#include "lvsim/io/number.hpp"
 
 #include <cctype>
 #include <cerrno>

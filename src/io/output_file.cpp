@@ -1,4 +1,4 @@
-#include "io/output_file.hpp"
+#include "lvsim/io/output_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,7 +9,7 @@
 #include <csignal>
 #include <cstring>
 
-#include "io/errors.hpp"
+#include "lvsim/io/errors.hpp"
 
 namespace lvsim {
 

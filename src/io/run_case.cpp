@@ -1,4 +1,4 @@
-#include "io/run_case.hpp"
+#include "lvsim/io/run_case.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/input_limits.hpp"
-#include "io/toml_section.hpp"
-#include "model/format.hpp"
-#include "io/errors.hpp"
-#include "io/vehicle_toml.hpp"
+#include "lvsim/io/input_limits.hpp"
+#include "lvsim/io/toml_section.hpp"
+#include "lvsim/model/format.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/vehicle_toml.hpp"
 
 namespace lvsim {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "io/wind_io.hpp"
-#include "sim/problem.hpp"
-#include "sim/sim_case.hpp"
+#include "lvsim/io/wind_io.hpp"
+#include "lvsim/sim/problem.hpp"
+#include "lvsim/sim/sim_case.hpp"
 
 namespace lvsim {
 

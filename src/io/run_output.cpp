@@ -1,4 +1,4 @@
-#include "io/run_output.hpp"
+#include "lvsim/io/run_output.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "io/h5file.hpp"
-#include "model/closed_loop.hpp"  // kEigenRoundingTol
+#include "lvsim/io/h5file.hpp"
+#include "lvsim/model/closed_loop.hpp"  // kEigenRoundingTol
 
 namespace lvsim {
 

@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "io/data_output.hpp"
-#include "sim/run_recorder.hpp"
+#include "lvsim/io/data_output.hpp"
+#include "lvsim/sim/run_recorder.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "io/toml_section.hpp"
+#include "lvsim/io/toml_section.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "io/input_limits.hpp"
-#include "io/number.hpp"
+#include "lvsim/io/input_limits.hpp"
+#include "lvsim/io/number.hpp"
 
 namespace lvsim {
 

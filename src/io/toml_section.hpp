@@ -7,9 +7,9 @@
 #include <toml++/toml.h>
 #include <vector>
 
-#include "io/errors.hpp"
-#include "io/units.hpp"
-#include "model/vehicle.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/units.hpp"
+#include "lvsim/model/vehicle.hpp"
 
 namespace lvsim {
 

@@ -1,9 +1,9 @@
-#include "io/trim_output.hpp"
+#include "lvsim/io/trim_output.hpp"
 
 #include <cstdint>
 #include <functional>
 
-#include "io/h5file.hpp"
+#include "lvsim/io/h5file.hpp"
 
 namespace lvsim {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "io/data_output.hpp"
-#include "sim/trim.hpp"
+#include "lvsim/io/data_output.hpp"
+#include "lvsim/sim/trim.hpp"
 
 namespace lvsim {
 

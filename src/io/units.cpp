@@ -1,4 +1,4 @@
-#include "io/units.hpp"
+#include "lvsim/io/units.hpp"
 
 #include <cmath>
 #include <utility>

@@ -1,10 +1,10 @@
-#include "io/vehicle_toml.hpp"
+#include "lvsim/io/vehicle_toml.hpp"
 
 #include <algorithm>
 
-#include "io/input_limits.hpp"
-#include "io/toml_section.hpp"
-#include "model/format.hpp"
+#include "lvsim/io/input_limits.hpp"
+#include "lvsim/io/toml_section.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 

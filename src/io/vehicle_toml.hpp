@@ -2,7 +2,7 @@
 // Reads a vehicle description (docs/vehicle-format.md) into the model's VehicleDescription.
 #include <string>
 
-#include "model/vehicle.hpp"
+#include "lvsim/model/vehicle.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "io/wind_io.hpp"
+#include "lvsim/io/wind_io.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -9,9 +9,9 @@
 #include <ostream>
 #include <set>
 
-#include "io/errors.hpp"
-#include "io/input_limits.hpp"
-#include "io/number.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/input_limits.hpp"
+#include "lvsim/io/number.hpp"
 
 namespace lvsim {
 

@@ -9,8 +9,8 @@
 #include <toml++/toml.h>
 #include <vector>
 
-#include "model/provenance.hpp"
-#include "model/wind.hpp"
+#include "lvsim/model/provenance.hpp"
+#include "lvsim/model/wind.hpp"
 
 namespace lvsim {
 

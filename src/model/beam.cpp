@@ -1,6 +1,6 @@
-#include "model/beam.hpp"
+#include "lvsim/model/beam.hpp"
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "model/table.hpp"
+#include "lvsim/model/table.hpp"
 
 namespace lvsim {
 namespace {

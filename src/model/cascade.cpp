@@ -1,4 +1,4 @@
-#include "model/cascade.hpp"
+#include "lvsim/model/cascade.hpp"
 
 #include <Eigen/SVD>
 #include <stdexcept>

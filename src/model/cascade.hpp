@@ -3,7 +3,7 @@
 // forms (equations-notes §4), free and held on the stop, and the cascade evaluation itself.
 #include <array>
 
-#include "model/mass_matrix.hpp"
+#include "lvsim/model/mass_matrix.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "model/closed_loop.hpp"
+#include "lvsim/model/closed_loop.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -22,12 +22,12 @@
 #include <string>
 #include <vector>
 
-#include "model/cascade.hpp"
-#include "model/filters.hpp"
-#include "model/gain_schedule.hpp"
-#include "model/hybrid_system.hpp"
-#include "model/mass_matrix.hpp"
-#include "model/table.hpp"
+#include "lvsim/model/cascade.hpp"
+#include "lvsim/model/filters.hpp"
+#include "lvsim/model/gain_schedule.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/model/mass_matrix.hpp"
+#include "lvsim/model/table.hpp"
 
 namespace lvsim {
 

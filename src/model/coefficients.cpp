@@ -1,4 +1,4 @@
-#include "model/coefficients.hpp"
+#include "lvsim/model/coefficients.hpp"
 
 namespace lvsim {
 

@@ -5,7 +5,7 @@
 // (x forward from the gimbal plane, phi > 0 nose to +Y, beta > 0 thrust to +Y, l_E = x_E - x_EG > 0).
 #include <tuple>
 
-#include "model/dof.hpp"
+#include "lvsim/model/dof.hpp"
 
 namespace lvsim {
 

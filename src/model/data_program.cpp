@@ -1,12 +1,12 @@
-#include "model/data_program.hpp"
+#include "lvsim/model/data_program.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "model/beam.hpp"
-#include "model/slosh.hpp"
+#include "lvsim/model/beam.hpp"
+#include "lvsim/model/slosh.hpp"
 
 namespace lvsim {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "model/cascade.hpp"
-#include "model/vehicle.hpp"
+#include "lvsim/model/cascade.hpp"
+#include "lvsim/model/vehicle.hpp"
 
 namespace lvsim {
 

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 

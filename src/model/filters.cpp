@@ -1,6 +1,6 @@
-#include "model/filters.hpp"
+#include "lvsim/model/filters.hpp"
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 #include <cmath>
 #include <sstream>

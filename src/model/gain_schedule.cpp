@@ -1,6 +1,6 @@
-#include "model/gain_schedule.hpp"
+#include "lvsim/model/gain_schedule.hpp"
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "model/linear_analysis.hpp"
+#include "lvsim/model/linear_analysis.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "model/filters.hpp"  // StateSpace (SISO: A, B, C, D)
+#include "lvsim/model/filters.hpp"  // StateSpace (SISO: A, B, C, D)
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "model/mass_matrix.hpp"
+#include "lvsim/model/mass_matrix.hpp"
 
 #include <algorithm>
 

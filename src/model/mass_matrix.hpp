@@ -1,7 +1,7 @@
 #pragma once
 // The implicit Section 2 equations as a mass-matrix system M(t) q'' = f(t, q, q', beta_A, alpha)
 // (equations-notes §3), for the free gimbal and for the gimbal held on its stop.
-#include "model/coefficients.hpp"
+#include "lvsim/model/coefficients.hpp"
 
 namespace lvsim {
 

@@ -1,6 +1,6 @@
-#include "model/slosh.hpp"
+#include "lvsim/model/slosh.hpp"
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "model/table.hpp"
+#include "lvsim/model/table.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "model/coefficients.hpp"
-#include "model/provenance.hpp"
-#include "model/table.hpp"
+#include "lvsim/model/coefficients.hpp"
+#include "lvsim/model/provenance.hpp"
+#include "lvsim/model/table.hpp"
 
 namespace lvsim {
 

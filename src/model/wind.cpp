@@ -1,4 +1,4 @@
-#include "model/wind.hpp"
+#include "lvsim/model/wind.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "model/table.hpp"
+#include "lvsim/model/table.hpp"
 
 namespace lvsim {
 

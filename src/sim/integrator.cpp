@@ -1,4 +1,4 @@
-#include "sim/integrator.hpp"
+#include "lvsim/sim/integrator.hpp"
 
 #include <map>
 #include <stdexcept>

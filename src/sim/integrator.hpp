@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "model/hybrid_system.hpp"
-#include "solvers/arkode_integrator.hpp"
-#include "solvers/cvode_integrator.hpp"
-#include "solvers/hybrid_driver.hpp"
-#include "solvers/rkg.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/solvers/arkode_integrator.hpp"
+#include "lvsim/solvers/cvode_integrator.hpp"
+#include "lvsim/solvers/hybrid_driver.hpp"
+#include "lvsim/solvers/rkg.hpp"
 
 namespace lvsim {
 

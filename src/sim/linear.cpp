@@ -1,4 +1,4 @@
-#include "sim/linear.hpp"
+#include "lvsim/sim/linear.hpp"
 
 #include <cmath>
 #include <limits>

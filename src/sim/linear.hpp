@@ -7,9 +7,9 @@
 // at beta_c, negative-feedback convention, is L(s) = -c (sI - A_ol)^-1 b.
 #include <Eigen/Dense>
 
-#include "model/closed_loop.hpp"
-#include "model/linear_analysis.hpp"
-#include "sim/trim.hpp"
+#include "lvsim/model/closed_loop.hpp"
+#include "lvsim/model/linear_analysis.hpp"
+#include "lvsim/sim/trim.hpp"
 
 namespace lvsim {
 

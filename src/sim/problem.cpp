@@ -1,4 +1,4 @@
-#include "sim/problem.hpp"
+#include "lvsim/sim/problem.hpp"
 
 #include <algorithm>
 #include <cmath>

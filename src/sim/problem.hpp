@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "model/closed_loop.hpp"
-#include "model/data_program.hpp"
-#include "model/vehicle.hpp"
-#include "model/wind.hpp"
-#include "sim/sim_case.hpp"
+#include "lvsim/model/closed_loop.hpp"
+#include "lvsim/model/data_program.hpp"
+#include "lvsim/model/vehicle.hpp"
+#include "lvsim/model/wind.hpp"
+#include "lvsim/sim/sim_case.hpp"
 
 namespace lvsim {
 

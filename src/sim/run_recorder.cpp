@@ -1,4 +1,4 @@
-#include "sim/run_recorder.hpp"
+#include "lvsim/sim/run_recorder.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "model/closed_loop.hpp"
-#include "model/hybrid_system.hpp"
-#include "sim/integrator.hpp"
+#include "lvsim/model/closed_loop.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/sim/integrator.hpp"
 
 namespace lvsim {
 

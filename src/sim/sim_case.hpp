@@ -6,13 +6,13 @@
 #include <map>
 #include <string>
 
-#include "model/closed_loop.hpp"
-#include "model/divergence.hpp"
-#include "model/dof.hpp"
-#include "solvers/arkode_integrator.hpp"
-#include "solvers/cvode_integrator.hpp"
-#include "solvers/hybrid_driver.hpp"
-#include "solvers/rkg.hpp"
+#include "lvsim/model/closed_loop.hpp"
+#include "lvsim/model/divergence.hpp"
+#include "lvsim/model/dof.hpp"
+#include "lvsim/solvers/arkode_integrator.hpp"
+#include "lvsim/solvers/cvode_integrator.hpp"
+#include "lvsim/solvers/hybrid_driver.hpp"
+#include "lvsim/solvers/rkg.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "sim/simulate.hpp"
+#include "lvsim/sim/simulate.hpp"
 
 namespace lvsim {
 

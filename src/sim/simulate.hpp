@@ -4,10 +4,10 @@
 // observer, and the status made from the Solution. The CLI writes the outcome to a run file.
 #include <string>
 
-#include "sim/integrator.hpp"
-#include "sim/problem.hpp"
-#include "sim/run_recorder.hpp"
-#include "sim/sim_case.hpp"
+#include "lvsim/sim/integrator.hpp"
+#include "lvsim/sim/problem.hpp"
+#include "lvsim/sim/run_recorder.hpp"
+#include "lvsim/sim/sim_case.hpp"
 
 namespace lvsim {
 

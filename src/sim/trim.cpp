@@ -1,10 +1,10 @@
-#include "sim/trim.hpp"
+#include "lvsim/sim/trim.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 

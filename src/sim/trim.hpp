@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "model/closed_loop.hpp"
-#include "solvers/kinsol_solver.hpp"
+#include "lvsim/model/closed_loop.hpp"
+#include "lvsim/solvers/kinsol_solver.hpp"
 
 namespace lvsim {
 

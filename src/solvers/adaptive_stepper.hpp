@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "solvers/solver_failure.hpp"
-#include "solvers/solver_stats.hpp"
+#include "lvsim/solvers/solver_failure.hpp"
+#include "lvsim/solvers/solver_stats.hpp"
 
 namespace lvsim {
 

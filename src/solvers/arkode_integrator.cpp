@@ -1,4 +1,4 @@
-#include "solvers/arkode_integrator.hpp"
+#include "lvsim/solvers/arkode_integrator.hpp"
 
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "model/hybrid_system.hpp"
-#include "solvers/adaptive_stepper.hpp"
-#include "solvers/hybrid_driver.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/solvers/adaptive_stepper.hpp"
+#include "lvsim/solvers/hybrid_driver.hpp"
 
 namespace lvsim {
 

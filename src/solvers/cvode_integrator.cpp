@@ -1,4 +1,4 @@
-#include "solvers/cvode_integrator.hpp"
+#include "lvsim/solvers/cvode_integrator.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "model/hybrid_system.hpp"
-#include "solvers/adaptive_stepper.hpp"
-#include "solvers/solver_failure.hpp"
-#include "solvers/solver_stats.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/solvers/adaptive_stepper.hpp"
+#include "lvsim/solvers/solver_failure.hpp"
+#include "lvsim/solvers/solver_stats.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "solvers/hybrid_driver.hpp"
+#include "lvsim/solvers/hybrid_driver.hpp"
 
 #include <cmath>
 #include <limits>

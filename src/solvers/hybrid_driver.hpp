@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "model/hybrid_system.hpp"
-#include "solvers/adaptive_stepper.hpp"
-#include "solvers/cvode_integrator.hpp"
-#include "solvers/hybrid_events.hpp"
-#include "solvers/solver_stats.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/solvers/adaptive_stepper.hpp"
+#include "lvsim/solvers/cvode_integrator.hpp"
+#include "lvsim/solvers/hybrid_events.hpp"
+#include "lvsim/solvers/solver_stats.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "solvers/hybrid_events.hpp"
+#include "lvsim/solvers/hybrid_events.hpp"
 
 #include <sstream>
 #include <stdexcept>

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "model/hybrid_system.hpp"
-#include "solvers/solver_failure.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/solvers/solver_failure.hpp"
 
 namespace lvsim {
 

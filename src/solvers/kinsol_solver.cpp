@@ -1,4 +1,4 @@
-#include "solvers/kinsol_solver.hpp"
+#include "lvsim/solvers/kinsol_solver.hpp"
 
 #include <kinsol/kinsol.h>
 #include <kinsol/kinsol_ls.h>

@@ -1,6 +1,6 @@
-#include "solvers/rkg.hpp"
+#include "lvsim/solvers/rkg.hpp"
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 #include <algorithm>
 #include <chrono>

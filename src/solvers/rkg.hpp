@@ -6,10 +6,10 @@
 #include <functional>
 #include <string>
 
-#include "model/hybrid_system.hpp"
-#include "solvers/hybrid_driver.hpp"
-#include "solvers/hybrid_events.hpp"
-#include "solvers/solver_stats.hpp"
+#include "lvsim/model/hybrid_system.hpp"
+#include "lvsim/solvers/hybrid_driver.hpp"
+#include "lvsim/solvers/hybrid_events.hpp"
+#include "lvsim/solvers/solver_stats.hpp"
 
 namespace lvsim {
 

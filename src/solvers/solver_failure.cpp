@@ -1,4 +1,4 @@
-#include "solvers/solver_failure.hpp"
+#include "lvsim/solvers/solver_failure.hpp"
 
 #include <sstream>
 

@@ -1,4 +1,4 @@
-#include "solvers/solver_stats.hpp"
+#include "lvsim/solvers/solver_stats.hpp"
 
 namespace lvsim {
 

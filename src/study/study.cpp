@@ -1,4 +1,4 @@
-#include "study/study.hpp"
+#include "lvsim/study/study.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "model/format.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 

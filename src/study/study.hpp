@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "io/run_case.hpp"  // RunCase (moves to the simulation layer with buildRun)
-#include "solvers/solver_stats.hpp"
+#include "lvsim/io/run_case.hpp"  // RunCase (moves to the simulation layer with buildRun)
+#include "lvsim/solvers/solver_stats.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "study/study_file.hpp"
+#include "lvsim/study/study_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <map>
 #include <sstream>
 
-#include "io/h5file.hpp"
-#include "io/toml_section.hpp"
-#include "model/format.hpp"
+#include "lvsim/io/h5file.hpp"
+#include "lvsim/io/toml_section.hpp"
+#include "lvsim/model/format.hpp"
 
 namespace lvsim {
 

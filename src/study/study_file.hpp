@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "io/data_output.hpp"  // ProvenanceAttrs
-#include "study/study.hpp"
+#include "lvsim/io/data_output.hpp"  // ProvenanceAttrs
+#include "lvsim/study/study.hpp"
 
 namespace lvsim {
 

@@ -1,4 +1,4 @@
-#include "study/study_run.hpp"
+#include "lvsim/study/study_run.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/run_case.hpp"
-#include "io/compare.hpp"
-#include "io/errors.hpp"
-#include "io/h5file.hpp"
-#include "model/format.hpp"
-#include "sim/simulate.hpp"
+#include "lvsim/io/run_case.hpp"
+#include "lvsim/io/compare.hpp"
+#include "lvsim/io/errors.hpp"
+#include "lvsim/io/h5file.hpp"
+#include "lvsim/model/format.hpp"
+#include "lvsim/sim/simulate.hpp"
 
 namespace lvsim {
 

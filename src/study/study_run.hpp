@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "io/data_output.hpp"  // ProvenanceAttrs
-#include "io/run_output.hpp"   // RunRecord, RunStatusInfo
-#include "model/data_program.hpp"
-#include "study/study.hpp"
+#include "lvsim/io/data_output.hpp"  // ProvenanceAttrs
+#include "lvsim/io/run_output.hpp"   // RunRecord, RunStatusInfo
+#include "lvsim/model/data_program.hpp"
+#include "lvsim/study/study.hpp"
 
 namespace lvsim {
 

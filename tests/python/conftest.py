@@ -1,6 +1,6 @@
 """Fixtures: real files written by the lvsim binary into one temporary directory per session.
 
-The binary comes from --lvsim or $LVSIM_BINARY (tests/check_python_reader.sh passes it); the
+The binary comes from --lvsim or $LVSIM_BINARY (tests/cli/check_python_reader.sh passes it); the
 package from the source tree's python/ directory. Every case is the small synthetic vehicle over a
 few seconds, so the whole module runs in seconds.
 """

@@ -4,7 +4,7 @@
 // so its normwise condition (up to 1e7) says little; measured against a long-double solve, both
 // the LU and the cascade stay below 1e-14 of this scale, so 1e-12 allows the cascade's ~100
 // operations with margin.
-#include "model/mass_matrix.hpp"
+#include "lvsim/model/mass_matrix.hpp"
 
 namespace lvsim::test {
 

@@ -3,7 +3,7 @@
 // that close a stable loop (checked by eigenvalues in test_closed_loop), for closed-loop tests.
 #include <cmath>
 
-#include "model/closed_loop.hpp"
+#include "lvsim/model/closed_loop.hpp"
 #include <vector>
 
 #include "random_point.hpp"

@@ -1,4 +1,4 @@
-# Sourced by the command-level checks (tests/check_trim_cli.sh, check_linearize_cli.sh); uses their
+# Sourced by the command-level checks (tests/cli/check_trim_cli.sh, check_linearize_cli.sh); uses their
 # $lvsim, $tmp and fail().
 expect_error() {  # expect_error NAME FRAGMENT... -- ARGS: exit 2, one line with every fragment, no file
   local name=$1; shift; local frags=()

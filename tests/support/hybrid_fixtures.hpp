@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "model/hybrid_system.hpp"
+#include "lvsim/model/hybrid_system.hpp"
 
 namespace lvsim::test {
 

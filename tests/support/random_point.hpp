@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "model/coefficients.hpp"
+#include "lvsim/model/coefficients.hpp"
 
 namespace lvsim::test {
 

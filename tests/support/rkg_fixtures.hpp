@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "model/hybrid_system.hpp"
+#include "lvsim/model/hybrid_system.hpp"
 
 namespace lvsim::test {
 
