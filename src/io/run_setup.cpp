@@ -1,8 +1,7 @@
 #include "lvsim/io/run_setup.hpp"
 
-#include <iostream>
-
 #include "lvsim/io/output_provenance.hpp"
+#include "lvsim/io/run_output.hpp"
 #include "lvsim/model/format.hpp"
 
 namespace lvsim {

@@ -3,7 +3,8 @@
 # it with find_package(lvsim), and run both programs. (a) run_case writes the same run file as
 # `lvsim run` (every number equal). (b) the user-written RK4 integrator, registered in the factory,
 # flies the stop case (gimbal-stop events) and agrees with a tight CVODE Adams reference within its
-# stated tolerance, 4th order: halving the step divides the error by 2^4 (measured order in [3.5, 4.5]).
+# stated tolerance, 4th order: halving the step divides the error by 2^4 (measured order in [3.5, 4.5];
+# docs/api.md).
 set -u
 lvsim=$1; src=$2
 build=$(dirname "$lvsim")
@@ -23,10 +24,16 @@ small=$src/tests/data/case_small.toml
 "$lvsim" run -q "$small" -o "$tmp/cli.h5" || fail "lvsim run"
 "$lvsim" compare "$tmp/api.h5" "$tmp/cli.h5" --tol 0 > "$tmp/same.log" || { cat "$tmp/same.log"; fail "run_case differs from lvsim run"; }
 
-# (b) RK4 on the stop case at two steps against CVODE Adams at rtol 1e-12 (errors 1e-9 of peak and
-# below, far under RK4's).
+# (b) RK4 on the stop case at two steps against CVODE Adams at rtol 1e-12 with atol 1e-16 (no
+# absolute floor on the small bending rates), trusted because BDF at the same tolerances agrees with
+# it to 1e-8 of peak, 100x below RK4's error at 1 ms.
 stop=$src/configs/studies/stop_small.toml
-"$lvsim" run -q "$stop" --method adams --rtol 1e-12 -o "$tmp/ref.h5" || fail "reference run"
+sed -e "s#^vehicle = .*#vehicle = \"$src/tests/data/vehicle_small.toml\"#" -e 's#^atol = .*#atol = 1e-16#' \
+  "$stop" > "$tmp/ref_case.toml"
+"$lvsim" run -q "$tmp/ref_case.toml" --method adams --rtol 1e-12 -o "$tmp/ref.h5" || fail "reference run (Adams)"
+"$lvsim" run -q "$tmp/ref_case.toml" --method bdf --rtol 1e-12 -o "$tmp/ref_bdf.h5" || fail "reference run (BDF)"
+"$lvsim" compare "$tmp/ref_bdf.h5" "$tmp/ref.h5" --tol 1e-8 > "$tmp/ref.log" \
+  || { cat "$tmp/ref.log"; fail "the two references disagree by more than 1e-8 of peak"; }
 for dt in 0.002 0.001; do
   "$tmp/ex/rk4_integrator" "$stop" $dt "$tmp/rk4_$dt.h5" > "$tmp/rk4.log" || { cat "$tmp/rk4.log"; fail "rk4 dt=$dt"; }
   "$lvsim" compare "$tmp/rk4_$dt.h5" "$tmp/ref.h5" --csv "$tmp/err_$dt.csv" > /dev/null
