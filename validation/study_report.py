@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Figures and the markdown report of an `lvsim study accuracy` file (docs/study-format.md).
+"""Figures and the markdown report of an `lvsim study` file (docs/study-format.md): accuracy, events,
+rkg-order and stiffness.
 
     /usr/bin/python3 validation/study_report.py DIR/study.h5 DIR
 
@@ -347,11 +348,301 @@ def report(f, outdir, figures):
         out.write("\n".join(L))
 
 
+# ---------------- stiffness (docs/study-format.md, "Stiffness") ----------------
+
+def am_gammas(q):
+    """Coefficients gamma*_0 .. gamma*_{q-1} of the Adams-Moulton formula of order q in backward
+    differences, y_n - y_{n-1} = h sum_j gamma*_j nabla^j f_n: gamma*_0 = 1 and
+    sum_{j=0..m} gamma*_j / (m + 1 - j) = 0 for m >= 1 (Hairer, Norsett, Wanner I, III.1)."""
+    g = [1.0]
+    for m in range(1, q):
+        g.append(-sum(g[j] / (m + 1 - j) for j in range(m)))
+    return g
+
+
+def stability_polynomial(method, order):
+    """(A, B), ascending coefficients in x = 1/zeta, of the fixed-step stability polynomial
+    A(x) - z B(x) = 0 of CVODE's formula of that order applied to y' = lambda y, z = h lambda:
+    BDF k: A = sum_{j=1..k} (1 - x)^j / j, B = 1; Adams-Moulton q: A = 1 - x,
+    B = sum_{j<q} gamma*_j (1 - x)^j (order 1 is backward Euler, 2 the trapezoidal rule)."""
+    P = np.polynomial.polynomial
+    w = np.array([1.0, -1.0])
+    if method == "bdf":
+        A = np.zeros(1)
+        for j in range(1, order + 1):
+            A = P.polyadd(A, P.polypow(w, j) / j)
+        B = np.array([1.0])
+    else:
+        A = w
+        B = np.zeros(1)
+        for j, g in enumerate(am_gammas(order)):
+            B = P.polyadd(B, g * P.polypow(w, j))
+    d = max(len(A), len(B))
+    return np.pad(A, (0, d - len(A))), np.pad(B, (0, d - len(B)))
+
+
+def boundary_locus(method, order, n=2000):
+    """The boundary locus z(theta) = A(e^{-i theta}) / B(e^{-i theta}), theta in [0, 2 pi]: every
+    boundary point of the stability region lies on it (rho(zeta) - z sigma(zeta) = 0 with
+    |zeta| = 1). BDF k: z = sum_{j=1..k} (1 - e^{-i theta})^j / j."""
+    x = np.exp(-1j * np.linspace(0.0, 2 * np.pi, n))
+    A, B = stability_polynomial(method, order)
+    P = np.polynomial.polynomial
+    return P.polyval(x, A) / P.polyval(x, B)
+
+
+def amplification(method, order, z):
+    """max |zeta| over the roots of the stability polynomial at each z (array): > 1 outside the
+    stability region (the root condition). Roots as eigenvalues of the companion matrices of
+    zeta^d (A(1/zeta) - z B(1/zeta)), batched."""
+    A, B = stability_polynomial(method, order)
+    z = np.asarray(z, dtype=complex).ravel()
+    c = A[None, :] - z[:, None] * B[None, :]  # c[:, m]: coefficient of zeta^(d - m)
+    d = c.shape[1] - 1
+    amp = np.full(len(z), np.inf)  # a vanishing leading coefficient: a root at infinity
+    ok = c[:, 0] != 0
+    C = np.zeros((int(ok.sum()), d, d), dtype=complex)
+    C[:, 0, :] = -c[ok, 1:] / c[ok, :1]
+    if d > 1:
+        C[:, 1:, :-1] = np.eye(d - 1)
+    amp[ok] = np.abs(np.linalg.eigvals(C)).max(axis=1)
+    return amp
+
+
+STIFF_COLORS = {"rigid": "tab:blue", "engine": "tab:cyan", "bending": "tab:red", "slosh": "tab:green",
+                "filter": "tab:purple", "actuator": "tab:orange"}
+
+
+def family(name):
+    """bending_2 -> bending."""
+    return name.split("_")[0]
+
+
+def frozen_modes(f):
+    """Slots with Im >= 0 at the first time (one per complex pair), their labels and groups."""
+    g = f["frozen"]
+    labels = attr(g, "mode_labels").split()
+    names = flags(g["group"])
+    im0 = g["im"][0, :]
+    grp0 = g["group"][0, :].astype(int)
+    keep = [j for j in range(len(labels)) if im0[j] >= 0]
+    return g, labels, names, keep, grp0
+
+
+def stiffness_mode_figures(f, outdir):
+    g, labels, names, keep, grp0 = frozen_modes(f)
+    t = g["time"][()]
+    out = []
+    for var, ylabel, name, log in (("omega", "|lambda| [rad/s]", "frequency.png", True),
+                                   ("zeta", "damping ratio zeta = -Re/|lambda|", "damping.png", False)):
+        fig, ax = plt.subplots(figsize=(8, 5.5))
+        for j in keep:
+            osc = g["im"][:, j] > 0
+            y = np.where(osc, g[var][:, j], np.nan)
+            if not np.isfinite(y).any():
+                continue
+            fam = family(names[grp0[j]])
+            ax.plot(t, y, color=STIFF_COLORS.get(fam, "k"), linewidth=1.2 if fam in ("bending", "slosh") else 0.7,
+                    label=labels[j])
+            last = np.where(np.isfinite(y))[0][-1]
+            ax.text(t[last], y[last], " " + labels[j], fontsize=6, va="center")
+        if log:
+            ax.set_yscale("log")
+        else:
+            ax.set_yscale("symlog", linthresh=0.01)
+            ax.axhline(0, color="grey", linewidth=0.8)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(ylabel)
+        ax.set_title("Tracked oscillatory modes of the frozen closed loop (%s)" % os.path.basename(attr(f, "case_file")))
+        ax.grid(True, which="both", alpha=0.3)
+        handles = [plt.Line2D([], [], color=c, label=k) for k, c in STIFF_COLORS.items()]
+        ax.legend(handles=handles, fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(outdir, name), dpi=110)
+        plt.close(fig)
+        out.append(("%s of the tracked modes vs time" % ("frequency" if log else "damping"), name))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    a1.semilogy(t, g["stiffness_ratio"][()], label="LU (mass matrix, CVODE's path)")
+    a1.semilogy(t, g["stiffness_ratio_cascade"][()], linestyle="--", label="Appendix B cascade (RKG's path)")
+    a1.set_ylabel("max|Re| / min|Re|")
+    a1.set_title("Stiffness ratio (eigenvalues with Re >= -%g max|lambda| dropped)" % g.attrs["eigen_rounding_tol"])
+    a1.legend(fontsize=8)
+    a1.grid(True, which="both", alpha=0.3)
+    a2.semilogy(t, g["min_kept_rel"][()], label="smallest kept |Re| / max|lambda|")
+    a2.semilogy(t, g["max_dropped_rel"][()], label="largest dropped |Re| / max|lambda|")
+    a2.axhline(g.attrs["eigen_rounding_tol"], color="grey", linestyle=":", label="kEigenRoundingTol")
+    a2.set_xlabel("t [s]")
+    a2.set_ylabel("|Re lambda| / max|lambda|")
+    a2.legend(fontsize=8)
+    a2.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(outdir, "stiffness_ratio.png"), dpi=110)
+    plt.close(fig)
+    out.append(("stiffness ratio vs time", "stiffness_ratio.png"))
+    return out
+
+
+def run_steps(f, k):
+    """Per-step arrays of CVODE run k with one column per slot of frozen_modes (Im >= 0)."""
+    r = f["cvode"]["run_%d" % k]
+    return r, r["order"][()], r["hl_re"][()], r["hl_im"][()], r["group"][()].astype(int)
+
+
+def method_of(f, k):
+    return flags(f["cvode"]["method"])[f["cvode"]["method"][k]]
+
+
+def h_lambda_figure(f, outdir, k):
+    """h lambda of run k's steps at each order used, over that order's stability region."""
+    g, labels, names, keep, grp0 = frozen_modes(f)
+    r, order, re, im, grp = run_steps(f, k)
+    method = method_of(f, k)
+    orders = sorted(set(order.tolist()))
+    ncol = min(3, len(orders))
+    nrow = int(math.ceil(len(orders) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.8 * nrow), squeeze=False)
+    for ax, q in zip(axes.flat, orders):
+        sel = order == q
+        z = (re[sel] + 1j * im[sel])
+        up = z.imag >= 0
+        zs = z[up]
+        x_lo = min(-3.0, np.percentile(zs.real, 1)) if zs.size else -3.0
+        y_hi = max(3.0, np.percentile(zs.imag, 99.5) * 1.1) if zs.size else 3.0
+        x_lo = max(x_lo, -4 * y_hi)
+        xs, ys = np.linspace(x_lo, 0.3 * y_hi, 240), np.linspace(0, y_hi, 200)
+        X, Y = np.meshgrid(xs, ys)
+        amp = amplification(method, q, (X + 1j * Y).ravel()).reshape(X.shape)
+        ax.contourf(X, Y, amp > 1 + 1e-9, levels=[0.5, 1.5], colors=["0.85"])
+        loc = boundary_locus(method, q)
+        ax.plot(loc.real, loc.imag, color="k", linewidth=0.8)
+        fams = np.array([family(names[c]) for c in grp[sel].ravel()]).reshape(grp[sel].shape)
+        for fam, color in STIFF_COLORS.items():
+            m = (fams == fam) & (z.imag >= 0)
+            if m.any():
+                ax.plot(z.real[m], z.imag[m], ".", markersize=2, color=color, label=fam)
+        ax.axvline(0, color="grey", linewidth=0.6)
+        ax.set_xlim(x_lo, 0.3 * y_hi)
+        ax.set_ylim(0, y_hi)
+        ax.set_title("%s order %d: %d steps" % (method, q, int(sel.sum())), fontsize=9)
+        ax.set_xlabel("Re(h lambda)", fontsize=8)
+        ax.set_ylabel("Im(h lambda)", fontsize=8)
+    for ax in list(axes.flat)[len(orders):]:
+        ax.axis("off")
+    axes.flat[0].legend(fontsize=6, markerscale=4)
+    fig.suptitle("h lambda of the accepted steps of %s over the fixed-step stability region of each order "
+                 "(grey: unstable)" % attr(f["cvode"], "run_labels").split(";")[k], fontsize=9)
+    fig.tight_layout()
+    name = "h_lambda_%d.png" % k
+    fig.savefig(os.path.join(outdir, name), dpi=110)
+    plt.close(fig)
+    return ("h lambda of run %d (%s)" % (k, method), name)
+
+
+def stiffness_tables(f):
+    g, labels, names, keep, grp0 = frozen_modes(f)
+    t = g["time"][()]
+    L = ["## Stiffness ratio", ""]
+    ratio, cas = g["stiffness_ratio"][()], g["stiffness_ratio_cascade"][()]
+    rel = np.abs(cas - ratio) / ratio
+    L.append("Rule (one, in code and docs): an eigenvalue with Re ≥ −%g·max|λ| is a rounding-level zero and "
+             "is left out; the ratio is max|Re| / min|Re| over the others. Over the %d frozen times: ratio %s … %s "
+             "(LU path); the cascade path's Jacobian gives ratios within %s (relative) of it. Largest dropped "
+             "|Re|/max|λ|: %s; smallest kept: %s (the rule sits in this gap)."
+             % (g.attrs["eigen_rounding_tol"], len(t), fmt(ratio.min()), fmt(ratio.max()), fmt(np.nanmax(rel)),
+                fmt(np.nanmax(g["max_dropped_rel"][()])), fmt(np.nanmin(g["min_kept_rel"][()]))))
+    L.append("")
+    L.append("| t [s] | stiffness ratio (LU) | (cascade) | max abs lambda [1/s] | largest dropped | smallest kept |")
+    L.append("|---|---|---|---|---|---|")
+    for i in sorted(set(np.linspace(0, len(t) - 1, min(len(t), 9)).astype(int))):
+        L.append("| %s | %s | %s | %s | %s | %s |" % (fmt(t[i], 5), fmt(ratio[i]), fmt(cas[i]), fmt(g["lambda_max"][i]),
+                                                      fmt(g["max_dropped_rel"][i]), fmt(g["min_kept_rel"][i])))
+    L.append("")
+    L.append("## Tracked modes")
+    L.append("")
+    L.append("Slots tracked from time to time by eigenvector share (matchModes; the least share over the flight "
+             "is the tracking's confidence); one row per complex pair or real eigenvalue at t0.")
+    L.append("")
+    L.append("| mode | group at t0 | lambda at t0 [1/s] | omega range [rad/s] | zeta range | least track share |")
+    L.append("|---|---|---|---|---|---|")
+    for j in keep:
+        om, ze = g["omega"][:, j], g["zeta"][:, j]
+        lam = complex(g["re"][0, j], g["im"][0, j])
+        L.append("| %s | %s | %s%+.4gi | %s … %s | %s … %s | %s |"
+                 % (labels[j], names[grp0[j]], fmt(lam.real, 4), lam.imag, fmt(om.min(), 4), fmt(om.max(), 4),
+                    fmt(np.nanmin(ze), 3), fmt(np.nanmax(ze), 3), fmt(g["track_share"][:, j].min())))
+    L.append("")
+    L.append("## h λ of the CVODE steps")
+    L.append("")
+    L.append("Per run and order: the steps taken at that order, and per mode family the fraction of those steps "
+             "whose h λ lies outside the fixed-step stability region of the order (root condition, max|ζ| > 1), "
+             "with the largest max|ζ| (per-step amplification of that mode by the formula alone).")
+    L.append("")
+    cv = f["cvode"]
+    run_labels = attr(cv, "run_labels").split(";")
+    fams = ["rigid", "bending", "slosh", "filter", "actuator"]
+    L.append("| run | order | steps | " + " | ".join("%s outside (max amp)" % x for x in fams) + " |")
+    L.append("|---|---|---|" + "---|" * len(fams))
+    for k in range(cv["run"].shape[0]):
+        r, order, re, im, grp = run_steps(f, k)
+        method = method_of(f, k)
+        fam_of = np.array([family(names[c]) for c in grp.ravel()]).reshape(grp.shape)
+        for q in sorted(set(order.tolist())):
+            sel = order == q
+            z = (re[sel] + 1j * im[sel]).ravel()
+            fm = fam_of[sel].ravel()
+            up = z.imag >= 0
+            amp = np.ones_like(z.real)
+            amp[up] = amplification(method, q, z[up])
+            cells = []
+            for x in fams:
+                m = up & (fm == x)
+                if not m.any():
+                    cells.append("–")
+                    continue
+                out = amp[m] > 1 + 1e-9
+                cells.append("%s (%s)" % (fmt(out.mean(), 2), fmt(amp[m].max(), 6)))
+            L.append("| %s | %d | %d | " % (run_labels[k], q, int(sel.sum())) + " | ".join(cells) + " |")
+    L.append("")
+    L.append("| run | steps | RHS evaluations | Jacobians | LU setups | error test failures | steps ended at a root (no h λ) |")
+    L.append("|---|---|---|---|---|---|---|")
+    for k in range(cv["run"].shape[0]):
+        L.append("| %s | %s | %s | %s | %s | %s | %s |" % (run_labels[k], fmt(cv["steps"][k], 7), fmt(cv["rhs_evals"][k], 8),
+                                                      fmt(cv["jac_evals"][k], 6), fmt(cv["lin_setups"][k], 6),
+                                                      fmt(cv["err_test_fails"][k], 6), fmt(cv["unmatched_steps"][k], 6)))
+    L.append("")
+    return L
+
+
+def stiffness_report(f, outdir):
+    figures = stiffness_mode_figures(f, outdir)
+    for k in range(f["cvode"]["run"].shape[0]):
+        figures.append(h_lambda_figure(f, outdir, k))
+    L = ["# Stiffness study: %s" % os.path.basename(attr(f, "study_file")), ""]
+    L.append("Case `%s`, t = %s … %s s, %d frozen times; CVODE runs with the scalar atol %s. Generated by `lvsim "
+             "study stiffness`; numbers from `study.h5` (docs/study-format.md, \"Stiffness\"). Frozen point: the "
+             "drift trim of `lvsim linearize`; Jacobian: the model's analytic one; modes: participation shares."
+             % (os.path.normpath(attr(f, "case_file")), fmt(f.attrs["t0"], 6), fmt(f.attrs["t_final"], 6),
+                f["frozen"]["time"].shape[0], fmt(f.attrs["scalar_atol"])))
+    L.append("")
+    failed = attr(f, "failed_runs")
+    if failed:
+        L += ["Failed runs:", ""] + ["- " + line for line in failed.split("\n")] + [""]
+    for title, png in figures:
+        L.append("![%s](%s)" % (title, png))
+        L.append("")
+    L += stiffness_tables(f)
+    with open(os.path.join(outdir, "report.md"), "w") as out:
+        out.write("\n".join(L))
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: study_report.py STUDY.h5 DIR")
     path, outdir = sys.argv[1], sys.argv[2]
     with h5py.File(path, "r") as f:
+        if attr(f, "study_kind") == "stiffness":
+            stiffness_report(f, outdir)
+            return
         figures = [("error vs CPU", "error_vs_cpu.png"), ("error vs RHS evaluations", "error_vs_rhs.png")]
         # (the figures are written for every kind; an rkg-order study has RKG lines only)
         work_precision(f, outdir, "cpu_s", "CPU time of the integration [s]", "error_vs_cpu.png")

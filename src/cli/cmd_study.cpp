@@ -1,5 +1,6 @@
 #include "cli/cmd_study.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "study/study_file.hpp"
 #include "model/format.hpp"
 #include "study/study_run.hpp"
+#include "study/study_stiffness.hpp"
 
 namespace lvsim {
 
@@ -93,11 +95,28 @@ void writeReport(const std::string& dir) {
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("figures and report failed: " + cmd);
 }
 
+// The stiffness kind: frozen-time eigenvalues (computed at every start: deterministic and cheap),
+// then the CVODE runs' h lambda on the executor (stored per run: resume).
+void runStiffness(const StudySpec& spec, const std::vector<StudyMethod>& runs, const DataProgramResult& data,
+                  const std::string& dir, int jobs, const ProvenanceAttrs& prov) {
+  const StiffnessFrozen frozen = frozenEigen(spec, data);
+  double lo = frozen.times.front().ratio, hi = lo;
+  for (const FrozenEigen& f : frozen.times) lo = std::min(lo, f.ratio), hi = std::max(hi, f.ratio);
+  std::cerr << "lvsim study: " << frozen.times.size() << " frozen times, " << frozen.tracks.index.front().size()
+            << " tracked modes, stiffness ratio " << formatNumber(lo, 3) << " .. " << formatNumber(hi, 3) << "\n";
+  H5StudyStore store(dir + "/runs");
+  const StiffnessRunner runner(spec, data, frozen, dir + "/runs");
+  const std::vector<StudyRunResult> results = executeStudy(runs, jobs, store, std::cref(runner), printProgress);
+  std::vector<StepEigen> steps;
+  for (const StudyMethod& m : runs) steps.push_back(readStepEigen(runner.stepsPath(m)));
+  writeStiffnessH5(dir + "/study.h5", spec, frozen, runs, results, steps, prov);
+}
+
 int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
   const bool existed = fs::exists(a.dir);
   try {
-    if (a.kind != "accuracy" && a.kind != "rkg-order" && a.kind != "events")
-      throw InputError("", "KIND", 0, "'" + a.kind + "' is not a study kind (accuracy, events, rkg-order; stiffness is not implemented)");
+    if (a.kind != "accuracy" && a.kind != "rkg-order" && a.kind != "events" && a.kind != "stiffness")
+      throw InputError("", "KIND", 0, "'" + a.kind + "' is not a study kind (accuracy, events, rkg-order, stiffness)");
     if (existed && !fs::is_directory(a.dir)) throw InputError(a.dir, "-o", 0, "exists and is not a directory");
     const StudySpec spec = readStudy(a.file, a.kind);
     std::size_t skipped = 0;
@@ -107,6 +126,13 @@ int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
     std::cerr << "lvsim study: " << spec.kind << ", " << runs.size() << " runs (" << skipped
               << " inapplicable settings left out); Data Program of " << spec.base.vehicle << "\n";
     const DataProgramResult data = runCaseDataProgram(spec.base);
+    const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+    if (spec.kind == "stiffness") {
+      runStiffness(spec, runs, data, a.dir, jobs, prov);
+      if (!a.no_report) writeReport(a.dir);
+      std::cout << "lvsim study: " << runs.size() << " runs -> " << a.dir << "/study.h5\n";
+      return 0;
+    }
     const ReferenceSummary ref = prepareReference(spec, data, a.dir + "/reference", prov);
     printReference(spec, ref);
     checkReference(spec, ref);
@@ -114,7 +140,6 @@ int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
     const std::string scratch = a.dir + "/scratch";
     fs::create_directories(scratch);
     const StudyRunner runner(spec, data, ref, scratch);
-    const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
     const std::vector<StudyRunResult> results = executeStudy(runs, jobs, store, std::cref(runner), printProgress);
     fs::remove_all(scratch);
     writeStudyH5(a.dir + "/study.h5", spec, runs, results, ref, skipped, prov);
@@ -135,8 +160,8 @@ int runStudyCommand(const StudyArgs& a, int argc, char** argv) {
 
 void addStudyCommand(CLI::App& app, int argc, char** argv) {
   auto args = std::make_shared<StudyArgs>();
-  CLI::App* sub = app.add_subcommand("study", "Integrator studies on a case: accuracy (work-precision), events (event-time errors), rkg-order (RKG step halving)");
-  sub->add_option("kind", args->kind, "study kind: accuracy | events | rkg-order")->required();  // checked by readStudy
+  CLI::App* sub = app.add_subcommand("study", "Integrator studies on a case: accuracy (work-precision), events (event-time errors), rkg-order (RKG step halving), stiffness (frozen-time eigenvalues, h lambda of CVODE's steps)");
+  sub->add_option("kind", args->kind, "study kind: accuracy | events | rkg-order | stiffness")->required();  // checked by readStudy
   sub->add_option("study", args->file, "study file (TOML, docs/study-format.md)")->required();
   sub->add_option("-o,--output", args->dir, "output directory (resumed if it holds this study)")->required();
   sub->add_option("-j,--jobs", args->jobs, "parallel runs (default: the number of cores)")->check(CLI::PositiveNumber);

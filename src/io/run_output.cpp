@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "io/h5file.hpp"
-#include "model/closed_loop.hpp"  // kEigenRoundingTol
+#include "model/closed_loop.hpp"  // stiffnessRatio
 
 namespace lvsim {
 
@@ -270,15 +270,6 @@ void writeDiagnostics(H5Writer& w, const RunRecord& r) {
 }
 
 }  // namespace
-
-double stiffnessRatio(const Eigen::VectorXcd& lambda) {
-  if (lambda.size() == 0) return 0.0;
-  const double lmax = lambda.cwiseAbs().maxCoeff();
-  double hi = 0, lo = std::numeric_limits<double>::infinity();
-  for (const auto& l : lambda)
-    if (l.real() < -kEigenRoundingTol * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
-  return hi > 0 ? hi / lo : 0.0;
-}
 
 std::string perSecond(const std::string& u) {
   if (u == "s") return "1";

@@ -16,10 +16,6 @@
 
 namespace lvsim {
 
-// Max |Re| / min |Re| over the eigenvalues with Re < -kEigenRoundingTol max|lambda| (0 if there are
-// none): the definition of ClosedLoopVehicle::linearize.
-double stiffnessRatio(const Eigen::VectorXcd& lambda);
-
 // Units of the time derivative of a quantity in `units`: "rad" -> "rad/s", "rad s" -> "rad",
 // "m/s" -> "m/s^2", "1" -> "1/s".
 std::string perSecond(const std::string& units);

@@ -517,12 +517,17 @@ Linearization ClosedLoopVehicle::linearize(double t, const double* y) {
   rhs(t, y, ydot.data());
   L.b = ydot - L.J * Eigen::Map<const Eigen::VectorXd>(y, n_);
   L.eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(L.J, false).eigenvalues();
-  const double lmax = L.eigenvalues.cwiseAbs().maxCoeff();
-  double hi = 0, lo = std::numeric_limits<double>::infinity();
-  for (const auto& l : L.eigenvalues)
-    if (l.real() < -kEigenRoundingTol * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
-  L.stiffness_ratio = hi > 0 ? hi / lo : 0.0;
+  L.stiffness_ratio = stiffnessRatio(L.eigenvalues);
   return L;
+}
+
+double stiffnessRatio(const Eigen::VectorXcd& lambda) {
+  if (lambda.size() == 0) return 0.0;
+  const double lmax = lambda.cwiseAbs().maxCoeff();
+  double hi = 0, lo = std::numeric_limits<double>::infinity();
+  for (const auto& l : lambda)
+    if (l.real() < -kEigenRoundingTol * lmax) hi = std::max(hi, -l.real()), lo = std::min(lo, -l.real());
+  return hi > 0 ? hi / lo : 0.0;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -144,6 +144,11 @@ struct Outputs {
 // below the slowest physical pole there (1.7e-4 max|lambda|).
 inline constexpr double kEigenRoundingTol = 1e-6;
 
+// The stiffness ratio: max |Re| / min |Re| over the eigenvalues with Re < -kEigenRoundingTol
+// max|lambda| (0 if there are none). The one definition: ClosedLoopVehicle::linearize, the run
+// file's /diagnostics and `lvsim study stiffness` use it.
+double stiffnessRatio(const Eigen::VectorXcd& lambda);
+
 struct Linearization {
   Eigen::MatrixXd J;
   Eigen::VectorXd b;                // ydot = J y + b in the current mode at this t

@@ -93,20 +93,37 @@ std::vector<Crossing> stabilityMargins(const StateSpace& s, const std::vector<do
   return out;
 }
 
+EigenDecomposition eigenDecompose(const Eigen::MatrixXd& A) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  EigenDecomposition d;
+  d.lambda = es.eigenvalues();
+  d.V = es.eigenvectors();
+  d.W = d.V.partialPivLu().solve(Eigen::MatrixXcd::Identity(A.rows(), A.cols()));  // rows: left vectors
+  d.participation.resize(A.rows(), A.cols());
+  for (Eigen::Index k = 0; k < A.rows(); ++k)
+    for (Eigen::Index i = 0; i < A.rows(); ++i) d.participation(i, k) = std::abs(d.W(k, i) * d.V(i, k));
+  return d;
+}
+
+std::vector<Eigenmode> modesOf(const EigenDecomposition& d, const std::vector<int>& group_of_state, int n_groups) {
+  const Eigen::Index n = d.lambda.size();
+  if (static_cast<std::size_t>(n) != group_of_state.size())
+    throw std::invalid_argument("identify modes: the state groups do not match the matrix");
+  std::vector<Eigenmode> out;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    std::vector<double> part(static_cast<std::size_t>(n_groups), 0.0);
+    for (Eigen::Index i = 0; i < n; ++i) part.at(static_cast<std::size_t>(group_of_state[i])) += d.participation(i, k);
+    const auto top = std::max_element(part.begin(), part.end());
+    const double total = std::accumulate(part.begin(), part.end(), 0.0);
+    out.push_back({d.lambda(k), static_cast<int>(top - part.begin()), total > 0 ? *top / total : 0.0});
+  }
+  return out;
+}
+
 std::vector<Eigenmode> identifyModes(const Eigen::MatrixXd& A, const std::vector<int>& group_of_state, int n_groups) {
   if (A.rows() != A.cols() || static_cast<std::size_t>(A.rows()) != group_of_state.size())
     throw std::invalid_argument("identify modes: the state groups do not match the matrix");
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(A);
-  const Eigen::MatrixXcd& V = es.eigenvectors();
-  const Eigen::MatrixXcd W = V.partialPivLu().solve(Eigen::MatrixXcd::Identity(A.rows(), A.cols()));  // rows: left vectors
-  std::vector<Eigenmode> out;
-  for (Eigen::Index k = 0; k < A.rows(); ++k) {
-    std::vector<double> part(static_cast<std::size_t>(n_groups), 0.0);
-    for (Eigen::Index i = 0; i < A.rows(); ++i) part.at(static_cast<std::size_t>(group_of_state[i])) += std::abs(W(k, i) * V(i, k));
-    const auto top = std::max_element(part.begin(), part.end());
-    const double total = std::accumulate(part.begin(), part.end(), 0.0);
-    out.push_back({es.eigenvalues()(k), static_cast<int>(top - part.begin()), total > 0 ? *top / total : 0.0});
-  }
+  std::vector<Eigenmode> out = modesOf(eigenDecompose(A), group_of_state, n_groups);
   std::sort(out.begin(), out.end(), [](const Eigenmode& a, const Eigenmode& b) {
     if (a.group != b.group) return a.group < b.group;
     if (a.omega() != b.omega()) return a.omega() < b.omega();

@@ -49,6 +49,19 @@ struct Eigenmode {
   double zeta() const { return omega() > 0 ? -lambda.real() / omega() : std::nan(""); }  // 1 (NaN at lambda = 0)
 };
 
+// The eigen-decomposition A = V diag(lambda) W with W = V^-1 (its rows are the left eigenvectors,
+// normalized so that w_k v_k = 1), and the participation factors p_ik = |W(k, i) V(i, k)| of
+// state i in mode k (column k of `participation`, not normalized).
+struct EigenDecomposition {
+  Eigen::VectorXcd lambda;
+  Eigen::MatrixXcd V, W;
+  Eigen::MatrixXd participation;
+};
+EigenDecomposition eigenDecompose(const Eigen::MatrixXd& A);
+
+// The mode of each eigenvalue of `d` in its order (identifyModes without the sort).
+std::vector<Eigenmode> modesOf(const EigenDecomposition& d, const std::vector<int>& group_of_state, int n_groups);
+
 // Every eigenvalue of A with its group (group_of_state[k] in [0, n_groups) for each state k),
 // sorted by group, then |lambda|, then decreasing Im. Throws std::invalid_argument on a size mismatch.
 std::vector<Eigenmode> identifyModes(const Eigen::MatrixXd& A, const std::vector<int>& group_of_state, int n_groups);

@@ -82,12 +82,15 @@ struct StudyReference {
 
 struct StudySpec {
   std::string file;   // the study file
-  std::string kind;   // accuracy | rkg-order (the same engine; rkg-order has the RKG sweep only)
+  // accuracy | events | rkg-order (the same engine; rkg-order has the RKG sweep only) | stiffness
+  // (frozen-time eigenvalues and the CVODE runs' h lambda, study/study_stiffness.hpp; no reference)
+  std::string kind;
   RunCase base;       // the case, with the study's span and output grid
   double scalar_atol = 1e-10;
   int repeats = 1;    // CPU time: median over this many identical runs
   StudyReference reference;
   AccuracyGrid grid;
+  std::vector<double> frozen_times;  // stiffness: the frozen times (increasing, in [t0, t_final])
 };
 
 // The grid's runs in a fixed order (blocks in file order, then the RKG sweep), each setting once

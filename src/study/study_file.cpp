@@ -125,8 +125,9 @@ StudyReference readReference(const TomlSection& s, double dt_out) {
   return r;
 }
 
-CvodeBlock readBlock(const TomlSection& s) {
+CvodeBlock readBlock(const TomlSection& s, AtolPolicy default_atol) {
   CvodeBlock b;
+  b.atol = {default_atol};
   b.methods = pickList(s, "method", kMethod, {});
   if (b.methods.empty()) s.fail("method", "missing key");
   b.rtol = positiveList(s, "rtol");
@@ -140,9 +141,16 @@ CvodeBlock readBlock(const TomlSection& s) {
 }
 
 void readGrid(const TomlSection& root, StudySpec& spec) {
+  // A stiffness study has no first pass: its runs use the scalar atol.
+  const bool stiffness = spec.kind == "stiffness";
   if (root.has("grid"))
-    for (const TomlSection& b : root.sections("grid")) spec.grid.blocks.push_back(readBlock(b));
-  if (root.has("rkg")) {
+    for (const TomlSection& b : root.sections("grid")) {
+      spec.grid.blocks.push_back(readBlock(b, stiffness ? AtolPolicy::scalar : AtolPolicy::scaled));
+      for (AtolPolicy p : spec.grid.blocks.back().atol)
+        if (stiffness && p != AtolPolicy::scalar)
+          b.fail("atol", "a stiffness study's runs use the scalar atol (it has no first pass)");
+    }
+  if (!stiffness && root.has("rkg")) {
     const TomlSection s = root.section("rkg");
     spec.grid.rkg_coefficients = pickList(s, "coefficients", kCoef, {RkgCoefficients::Exact});
     spec.grid.rkg_rules = pickList(s, "rule", kRule, {StopRule::held});
@@ -388,6 +396,33 @@ void writeReference(H5Writer& w, const StudySpec& spec, const ReferenceSummary& 
   w.setStringAttr(g + "/event_t", "kinds", kinds);
 }
 
+constexpr long kMaxFrozenTimes = 100000;
+
+// The frozen times of a stiffness study: `every` = DT (t0, t0 + DT, ... up to t_final, and t_final)
+// or an increasing list `times` inside [t0, t_final].
+std::vector<double> readFrozenTimes(const TomlSection& root, const RunCase& b) {
+  const std::string span = "[" + text(b.t0) + ", " + text(b.t_final) + "] s";
+  if (root.has("every") == root.has("times")) root.fail("every", "give exactly one of 'every' (s) and 'times' (list, s)");
+  std::vector<double> t;
+  if (root.has("every")) {
+    const double dt = positive(root, "every");
+    if ((b.t_final - b.t0) / dt > kMaxFrozenTimes)
+      root.fail("every", "more than " + std::to_string(kMaxFrozenTimes) + " frozen times over " + span);
+    for (long k = 0; b.t0 + static_cast<double>(k) * dt < b.t_final - 1e-9 * dt; ++k)
+      t.push_back(b.t0 + static_cast<double>(k) * dt);
+    t.push_back(b.t_final);
+    return t;
+  }
+  t = root.numbers("times");
+  if (t.empty()) root.fail("times", "empty list");
+  if (t.size() > static_cast<std::size_t>(kMaxFrozenTimes)) root.fail("times", "more than " + std::to_string(kMaxFrozenTimes) + " times");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!(t[i] >= b.t0 && t[i] <= b.t_final)) root.fail("times", "t = " + text(t[i]) + " s is outside the span " + span);
+    if (i > 0 && !(t[i] > t[i - 1])) root.fail("times", "times must increase (t = " + text(t[i]) + " s)");
+  }
+  return t;
+}
+
 }  // namespace
 
 StudySpec readStudy(const std::string& file, const std::string& kind) {
@@ -397,8 +432,8 @@ StudySpec readStudy(const std::string& file, const std::string& kind) {
   spec.file = file;
   spec.kind = root.string("kind");
   if (spec.kind != kind) root.fail("kind", "the file is a '" + spec.kind + "' study, not '" + kind + "'");
-  if (kind != "accuracy" && kind != "rkg-order" && kind != "events")
-    root.fail("kind", "unknown study kind '" + kind + "' (accuracy, events, rkg-order)");
+  if (kind != "accuracy" && kind != "rkg-order" && kind != "events" && kind != "stiffness")
+    root.fail("kind", "unknown study kind '" + kind + "' (accuracy, events, rkg-order, stiffness)");
   const fs::path c = root.string("case");
   const fs::path full = c.is_absolute() ? c : fs::path(file).parent_path() / c;
   if (!fs::is_regular_file(full)) root.fail("case", "file not found: " + full.string());
@@ -414,6 +449,12 @@ StudySpec readStudy(const std::string& file, const std::string& kind) {
   b.driver.sample_steps = false;
   b.eigen_dt = 0;
   spec.scalar_atol = root.has("atol") ? positive(root, "atol") : b.cvode.atol;
+  if (kind == "stiffness") {  // no reference, no repeats (no CPU times), no RKG sweep
+    spec.frozen_times = readFrozenTimes(root, b);
+    readGrid(root, spec);
+    root.finish();
+    return spec;
+  }
   if (root.has("repeats")) {
     const long r = root.integer("repeats");
     if (r < 1 || r > 99) root.fail("repeats", "must be 1..99");

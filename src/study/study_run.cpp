@@ -98,15 +98,27 @@ RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector
   return c;
 }
 
-SimulatedRun simulate(const RunCase& c, const DataProgramResult& data) {
+SimulatedRun simulate(const RunCase& c, const DataProgramResult& data, Observer* also) {
   Problem p = buildCaseProblem(c, data);
   SimulatedRun out;
   const double cpu0 = threadCpuSeconds();
-  RunOutcome run = simulate(p, c);
+  RunOutcome run = simulate(p, c, also);
   out.cpu_s = threadCpuSeconds() - cpu0;
   out.record = std::move(run.record);
   out.stats = std::move(run.solution.stats);
   out.status = std::move(run.status);
+  return out;
+}
+
+StatMap runCosts(const SimulatedRun& r) {
+  StatMap out;
+  const StatMap& t = r.stats.total;
+  for (const char* k : {"steps", "rhs_evals", "rhs_evals_ls", "jac_evals", "lin_setups", "err_test_fails",
+                        "nonlin_conv_fails", "root_evals"})
+    out[k] = t.count(k) ? t.at(k) : 0.0;
+  out["rhs_total"] = out["rhs_evals"] + out["rhs_evals_ls"];
+  out["events"] = static_cast<double>(r.record.events.size());
+  out["segments"] = static_cast<double>(r.stats.segments.size());
   return out;
 }
 
@@ -174,13 +186,7 @@ StudyRunResult StudyRunner::operator()(const StudyMethod& m) const {
   out.message = r.status.message;
   out.failure_time = r.status.ok ? kNaN : r.status.failure_time;
   out.cpu_s = median(cpu);
-  const StatMap& t = r.stats.total;
-  for (const char* k : {"steps", "rhs_evals", "rhs_evals_ls", "jac_evals", "lin_setups", "err_test_fails",
-                        "nonlin_conv_fails", "root_evals"})
-    out.stats[k] = t.count(k) ? t.at(k) : 0.0;
-  out.stats["rhs_total"] = out.stats["rhs_evals"] + out.stats["rhs_evals_ls"];
-  out.stats["events"] = static_cast<double>(r.record.events.size());
-  out.stats["segments"] = static_cast<double>(r.stats.segments.size());
+  out.stats = runCosts(r);
   eventStats(r, ref_.events, out.stats);
   if (!out.ok) {
     out.errors.fill({kNaN, kNaN, kNaN, kNaN, kNaN});

@@ -24,9 +24,15 @@ struct SimulatedRun {
   double cpu_s = 0;  // thread CPU time of the integration (model build excluded)
 };
 
-// Builds the model of `c` on the shared Data Program and integrates it. Solver failures are
-// results (status.ok = false); input errors throw InputError.
-SimulatedRun simulate(const RunCase& c, const DataProgramResult& data);
+// Builds the model of `c` on the shared Data Program and integrates it (`also`, if given, observes
+// the run beside the recorder). Solver failures are results (status.ok = false); input errors throw
+// InputError.
+SimulatedRun simulate(const RunCase& c, const DataProgramResult& data, Observer* also = nullptr);
+
+// The costs a study keeps of a run: steps, rhs_evals, rhs_evals_ls, jac_evals, lin_setups,
+// err_test_fails, nonlin_conv_fails, root_evals (CVODE's totals, 0 if absent), rhs_total, events
+// and segments.
+StatMap runCosts(const SimulatedRun& r);
 
 // The first pass and the two reference solutions, written to DIR/reference/{pass1,a,b}.h5 (kept
 // and reused when present: resume), and their summary. Throws InputError naming the study file and
