@@ -83,8 +83,8 @@ touch "$W/afile"
 [ $? -eq 2 ] || fail "DIR a file: exit code"
 grep -q -- "afile: -o: exists and is not a directory" "$W/file.err" || { cat "$W/file.err"; fail "DIR a file: message"; }
 [ -s "$W/afile" ] && fail "DIR a file: the file was written"
-"$LVSIM" study stiffness "$W/base.toml" -o "$W/ev" --no-report > /dev/null 2> "$W/kind.err"
+"$LVSIM" study stiff "$W/base.toml" -o "$W/ev" --no-report > /dev/null 2> "$W/kind.err"
 [ $? -eq 2 ] || fail "unknown KIND: exit code"
-grep -q "KIND: 'stiffness' is not a study kind" "$W/kind.err" || { cat "$W/kind.err"; fail "unknown KIND: message"; }
+grep -q "KIND: 'stiff' is not a study kind" "$W/kind.err" || { cat "$W/kind.err"; fail "unknown KIND: message"; }
 [ -e "$W/ev" ] && fail "unknown KIND: DIR written"
 echo "check_study: ok"

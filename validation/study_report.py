@@ -506,10 +506,10 @@ def h_lambda_figure(f, outdir, k):
         z = (re[sel] + 1j * im[sel])
         up = z.imag >= 0
         zs = z[up]
-        x_lo = min(-3.0, np.percentile(zs.real, 1)) if zs.size else -3.0
-        y_hi = max(3.0, np.percentile(zs.imag, 99.5) * 1.1) if zs.size else 3.0
-        x_lo = max(x_lo, -4 * y_hi)
-        xs, ys = np.linspace(x_lo, 0.3 * y_hi, 240), np.linspace(0, y_hi, 200)
+        y_hi = max(1.25 * zs.imag.max(), 0.05) if zs.size else 1.0
+        x_lo = min(1.25 * zs.real.min(), -0.05) if zs.size else -1.0
+        x_hi = 0.3 * (y_hi - x_lo)
+        xs, ys = np.linspace(x_lo, x_hi, 240), np.linspace(0, y_hi, 200)
         X, Y = np.meshgrid(xs, ys)
         amp = amplification(method, q, (X + 1j * Y).ravel()).reshape(X.shape)
         ax.contourf(X, Y, amp > 1 + 1e-9, levels=[0.5, 1.5], colors=["0.85"])
@@ -521,7 +521,7 @@ def h_lambda_figure(f, outdir, k):
             if m.any():
                 ax.plot(z.real[m], z.imag[m], ".", markersize=2, color=color, label=fam)
         ax.axvline(0, color="grey", linewidth=0.6)
-        ax.set_xlim(x_lo, 0.3 * y_hi)
+        ax.set_xlim(x_lo, x_hi)
         ax.set_ylim(0, y_hi)
         ax.set_title("%s order %d: %d steps" % (method, q, int(sel.sum())), fontsize=9)
         ax.set_xlabel("Re(h lambda)", fontsize=8)
@@ -573,15 +573,20 @@ def stiffness_tables(f):
     L.append("")
     L.append("## h λ of the CVODE steps")
     L.append("")
-    L.append("Per run and order: the steps taken at that order, and per mode family the fraction of those steps "
-             "whose h λ lies outside the fixed-step stability region of the order (root condition, max|ζ| > 1), "
-             "with the largest max|ζ| (per-step amplification of that mode by the formula alone).")
+    L.append("Per run and order: the steps taken at that order; per mode family, over the decaying eigenvalues "
+             "(Re λ < 0; a growing mode is outside every stability region, as its exact solution grows), the "
+             "fraction of those steps whose h λ lies outside the fixed-step stability region of the order (root "
+             "condition, max|ζ| > 1) and the largest max|ζ| (the per-step amplification of that mode by the formula "
+             "alone); and for the bending modes the median of d_num / d_exact, the formula's decay per step "
+             "1 − max|ζ| over the exact decay 1 − e^{Re hλ} (1: the damping is reproduced; 2: twice the physical "
+             "damping, i.e. numerical damping as large as ζ = 0.005's).")
     L.append("")
     cv = f["cvode"]
     run_labels = attr(cv, "run_labels").split(";")
     fams = ["rigid", "bending", "slosh", "filter", "actuator"]
-    L.append("| run | order | steps | " + " | ".join("%s outside (max amp)" % x for x in fams) + " |")
-    L.append("|---|---|---|" + "---|" * len(fams))
+    L.append("| run | order | steps | " + " | ".join("%s outside (max amp)" % x for x in fams) +
+             " | bending d_num / d_exact |")
+    L.append("|---|---|---|" + "---|" * (len(fams) + 1))
     for k in range(cv["run"].shape[0]):
         r, order, re, im, grp = run_steps(f, k)
         method = method_of(f, k)
@@ -590,7 +595,7 @@ def stiffness_tables(f):
             sel = order == q
             z = (re[sel] + 1j * im[sel]).ravel()
             fm = fam_of[sel].ravel()
-            up = z.imag >= 0
+            up = (z.imag >= 0) & (z.real < 0)
             amp = np.ones_like(z.real)
             amp[up] = amplification(method, q, z[up])
             cells = []
@@ -601,6 +606,9 @@ def stiffness_tables(f):
                     continue
                 out = amp[m] > 1 + 1e-9
                 cells.append("%s (%s)" % (fmt(out.mean(), 2), fmt(amp[m].max(), 6)))
+            m = up & (fm == "bending")
+            ratio = (1 - amp[m]) / -np.expm1(z.real[m]) if m.any() else np.array([np.nan])
+            cells.append(fmt(np.median(ratio)))
             L.append("| %s | %d | %d | " % (run_labels[k], q, int(sel.sum())) + " | ".join(cells) + " |")
     L.append("")
     L.append("| run | steps | RHS evaluations | Jacobians | LU setups | error test failures | steps ended at a root (no h λ) |")

@@ -160,7 +160,8 @@ void readGrid(const TomlSection& root, StudySpec& spec) {
   }
   std::size_t skipped = 0;
   if (expandGrid(spec.grid, &skipped).empty())
-    root.fail("grid", skipped ? "every setting of the grid is inapplicable" : "empty grid: no [[grid]] block and no [rkg]");
+    root.fail("grid", skipped ? "every setting of the grid is inapplicable"
+                              : stiffness ? "empty grid: no [[grid]] block" : "empty grid: no [[grid]] block and no [rkg]");
 }
 
 std::string text(double v) { return formatNumber(v, 17); }

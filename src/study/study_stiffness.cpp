@@ -108,6 +108,11 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
+void setFlags(H5Writer& w, const std::string& dataset, const std::vector<std::string>& names) {
+  w.setInt32ArrayAttr(dataset, "flag_values", indices(names.size()));
+  w.setStringAttr(dataset, "flag_meanings", joined(names));
+}
+
 // The per-step datasets of one run in group `g` (the steps file's root, or /cvode/run_<k>).
 void writeSteps(H5Writer& w, const std::string& g, const StepEigen& s, std::size_t n_slots,
                 const std::vector<std::string>& group_names) {
@@ -123,7 +128,7 @@ void writeSteps(H5Writer& w, const std::string& g, const StepEigen& s, std::size
             "eigenvector share of the match to the nearest frozen time's mode (1: the same eigenvector)");
   std::vector<double> group(s.group.begin(), s.group.end());
   w.write2D(g, "group", {"step", "mode"}, group, "1", "mode group of the step's eigenvalue (code)");
-  w.setStringAttr(g + "/group", "flag_meanings", joined(group_names));
+  setFlags(w, g + "/group", group_names);
   w.setIntAttr(g, "unmatched_steps", s.unmatched_steps);
 }
 
@@ -160,7 +165,7 @@ void writeFrozen(H5Writer& w, const StiffnessFrozen& f) {
   w.write2D(g, "omega", {"time", "mode"}, omega, "rad/s", "|lambda| (natural frequency)");
   w.write2D(g, "zeta", {"time", "mode"}, zeta, "1", "damping ratio -Re(lambda)/|lambda|");
   w.write2D(g, "group", {"time", "mode"}, group, "1", "mode group by participation share (code)");
-  w.setStringAttr(g + "/group", "flag_meanings", joined(f.group_names));
+  setFlags(w, g + "/group", f.group_names);
   w.write2D(g, "group_share", {"time", "mode"}, share, "1", "the group's fraction of the mode's participation factors");
   w.write2D(g, "track_share", {"time", "mode"}, track, "1",
             "eigenvector share of the match to the previous time (matchModes; 1 at the first time)");
@@ -345,7 +350,7 @@ void writeStiffnessH5(const std::string& path, const StudySpec& spec, const Stif
   }
   w.writeSeries(g, "method", "run", method, "1", "CVODE linear multistep method");
   w.setInt8ArrayAttr(g + "/method", "flag_values", {0, 1});
-  w.setStringAttr(g + "/method", "flag_meanings", "adams bdf");
+  w.setStringAttr(g + "/method", "flag_meanings", "adams bdf");  // study_file.cpp's kMethod order
   w.writeSeries(g, "rtol", "run", rtol, "1", "relative tolerance (atol: the study's scalar atol)");
   w.writeSeries(g, "status", "run", status, "1", "1 ok, 0 failed");
   w.setStringAttr(g, "run_labels", labels);
