@@ -98,7 +98,8 @@ include(GoogleTest)
 # run the reference vehicle's flight or many runs; the sanitizer pass leaves the slow ones out
 # (scripts/test.sh --sanitize).
 # A test gets one label (gtest_discover_tests would split a list into property names).
-set(LVSIM_SLOW_TESTS test_trim_reference test_arkode check_study check_study_reference check_cross_validation)
+set(LVSIM_SLOW_TESTS test_trim_reference test_arkode check_study check_study_reference check_study_stiffness
+    check_cross_validation)
 function(lvsim_label name kind out)
   if(name IN_LIST LVSIM_SLOW_TESTS)
     set(${out} slow PARENT_SCOPE)

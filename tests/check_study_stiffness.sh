@@ -64,6 +64,12 @@ assert cv.steps.dims == ("run",) and list(cv.method.values) == [0, 1]
 r = xr.open_dataset(sys.argv[1], group="cvode/run_1", engine="h5netcdf")
 assert r.hl_re.dims == ("step", "mode") and r.sizes["step"] > 100 and r.order.max() <= 5
 PYEOF
+PYTHONPATH="$SRC/python" $PY - "$W/j1/study.h5" <<'PYEOF' || fail "lvsim.open_study"
+import sys, lvsim
+s = lvsim.open_study(sys.argv[1])
+assert lvsim.kind(sys.argv[1]) == "study" and {"frozen", "cvode", "cvode/run_0", "cvode/run_1"} <= set(s), sorted(s)
+assert s["frozen"].omega.dims == ("time", "mode") and s["cvode/run_0"].hl_im.dims == ("step", "mode")
+PYEOF
 
 # 5. The stability polynomials (validation/study_report.py) against closed forms: the real-axis
 # stability intervals of Adams-Moulton orders 3..6 (-6, -3, -90/49, -45/38), the A(alpha) angles

@@ -11,7 +11,7 @@ mkdir -p "$OUT" "$SRC/docs/studies/img"
 cd "$SRC"  # relative paths: the study's settings file records them as written
 # study file (configs/studies/NAME.toml) : KIND
 for entry in accuracy:accuracy reference_stop:accuracy reference_aero:accuracy rkg_order_stop:rkg-order \
-    rkg_order_smooth:rkg-order events:events events_aero:events; do
+    rkg_order_smooth:rkg-order events:events events_aero:events stiffness:stiffness; do
   name=${entry%%:*} kind=${entry##*:}
   "$BUILD/lvsim" study "$kind" "configs/studies/$name.toml" -o "$OUT/$name" -j "$JOBS"
   for png in "$OUT/$name"/*.png; do cp "$png" "$SRC/docs/studies/img/${name}_$(basename "$png")"; done
