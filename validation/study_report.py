@@ -571,6 +571,23 @@ def stiffness_tables(f):
                  % (labels[j], names[grp0[j]], fmt(lam.real, 4), lam.imag, fmt(om.min(), 4), fmt(om.max(), 4),
                     fmt(np.nanmin(ze), 3), fmt(np.nanmax(ze), 3), fmt(g["track_share"][:, j].min())))
     L.append("")
+    L.append("Frequency crossings of tracked oscillatory modes (|λ| of two slots change order between consecutive "
+             "frozen times; sorting by |λ| would swap them there): whether each slot keeps its group of t0 "
+             "over the whole flight, and its least track share.")
+    L.append("")
+    L.append("| modes | between t [s] | groups kept | least track share |")
+    L.append("|---|---|---|---|")
+    om, grp, ts, im = g["omega"][()], g["group"][()], g["track_share"][()], g["im"][()]
+    osc = [j for j in keep if (im[:, j] > 0).all()]
+    for a in range(len(osc)):
+        for b in range(a + 1, len(osc)):
+            i, j = osc[a], osc[b]
+            d = np.sign(om[:, i] - om[:, j])
+            for k in np.where(d[:-1] * d[1:] < 0)[0]:
+                kept = (grp[:, i] == grp[0, i]).all() and (grp[:, j] == grp[0, j]).all()
+                L.append("| %s, %s | %s … %s | %s | %s, %s |" % (labels[i], labels[j], fmt(t[k], 5), fmt(t[k + 1], 5),
+                                                           "yes" if kept else "no", fmt(ts[:, i].min()), fmt(ts[:, j].min())))
+    L.append("")
     L.append("## h λ of the CVODE steps")
     L.append("")
     L.append("Per run and order: the steps taken at that order; per mode family, over the decaying eigenvalues "
@@ -583,7 +600,7 @@ def stiffness_tables(f):
     L.append("")
     cv = f["cvode"]
     run_labels = attr(cv, "run_labels").split(";")
-    fams = ["rigid", "bending", "slosh", "filter", "actuator"]
+    fams = ["rigid", "engine", "bending", "slosh", "filter", "actuator"]
     L.append("| run | order | steps | " + " | ".join("%s outside (max amp)" % x for x in fams) +
              " | bending d_num / d_exact |")
     L.append("|---|---|---|" + "---|" * (len(fams) + 1))
