@@ -477,6 +477,8 @@ std::string studyFingerprint(const StudySpec& spec) {
      << "\n";
   for (const auto& [k, v] : runCaseAttributes(spec.base))
     if (k != "case.file") os << "case " << k << " = " << v << "\n";
+  // A stiffness run's h lambda is placed in the slots tracked over the frozen times.
+  for (double t : spec.frozen_times) os << "frozen_time = " << text(t) << "\n";
   return os.str();
 }
 
