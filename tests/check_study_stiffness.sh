@@ -77,6 +77,7 @@ PYEOF
 # rule's boundary the imaginary axis.
 $PY - "$SRC/validation" <<'PYEOF' || fail "stability regions"
 import sys, numpy as np
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, sys.argv[1])
 import study_report as s
 for q, x in ((3, -6.0), (4, -3.0), (5, -90 / 49), (6, -45 / 38)):

@@ -1,6 +1,7 @@
 #!/bin/bash
 # Regenerates docs/studies/ (reports and figures) from the shipped studies on the reference case.
-# Usage: bash validation/run_studies.sh [BUILD_DIR [JOBS]]   (accuracy: about 8 minutes with 2 jobs)
+# Usage: bash validation/run_studies.sh [BUILD_DIR [JOBS]]   (accuracy: about 8 minutes with 2 jobs,
+# stiffness: about 5)
 # The study directories are kept under /tmp/lvsim-studies (a rerun resumes them).
 set -euo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,6 +16,6 @@ for entry in accuracy:accuracy reference_stop:accuracy reference_aero:accuracy r
   name=${entry%%:*} kind=${entry##*:}
   "$BUILD/lvsim" study "$kind" "configs/studies/$name.toml" -o "$OUT/$name" -j "$JOBS"
   for png in "$OUT/$name"/*.png; do cp "$png" "$SRC/docs/studies/img/${name}_$(basename "$png")"; done
-  sed -E "s#\]\(([a-z_]+\.png)\)#](img/${name}_\1)#" "$OUT/$name/report.md" > "$SRC/docs/studies/$name.md"
+  sed -E "s#\]\(([a-z_0-9]+\.png)\)#](img/${name}_\1)#" "$OUT/$name/report.md" > "$SRC/docs/studies/$name.md"
   echo "docs/studies/$name.md"
 done

@@ -544,10 +544,12 @@ def stiffness_tables(f):
     L = ["## Stiffness ratio", ""]
     ratio, cas = g["stiffness_ratio"][()], g["stiffness_ratio_cascade"][()]
     rel = np.abs(cas - ratio) / ratio
-    L.append("Rule (one, in code and docs): an eigenvalue with Re ≥ −%g·max|λ| is a rounding-level zero and "
-             "is left out; the ratio is max|Re| / min|Re| over the others. Over the %d frozen times: ratio %s … %s "
+    L.append("Rule (one, in code and docs): an eigenvalue with Re ≥ −%g·max|λ| (a rounding-level zero, or a "
+             "growing or neutral mode) is left out; the ratio is max|Re| / min|Re| over the others. Over the %d frozen times: ratio %s … %s "
              "(LU path); the cascade path's Jacobian gives ratios within %s (relative) of it. Largest dropped "
-             "|Re|/max|λ|: %s; smallest kept: %s (the rule sits in this gap)."
+             "|Re|/max|λ|: %s; smallest kept: %s (per time the rule lies between the two; a dropped value far above the "
+             "rounding level, about 1e-8, is a physical eigenvalue with Re ≈ 0, e.g. a mode whose damping crosses zero: "
+             "docs/study-format.md, \"Stiffness\")."
              % (g.attrs["eigen_rounding_tol"], len(t), fmt(ratio.min()), fmt(ratio.max()), fmt(np.nanmax(rel)),
                 fmt(np.nanmax(g["max_dropped_rel"][()])), fmt(np.nanmin(g["min_kept_rel"][()]))))
     L.append("")
