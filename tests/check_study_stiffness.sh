@@ -1,7 +1,7 @@
 #!/bin/bash
 # lvsim study stiffness, end to end on the reduced grid (configs/studies/stiffness_small.toml: the
-# synthetic test vehicle, 10 s, 3 frozen times, CVODE Adams and BDF): the frozen eigenvalues at
-# t = 5 s are those of `lvsim linearize` at 5 s (closed loop, the same Jacobian and trim); -j 1 and
+# synthetic test vehicle, 4 s, 3 frozen times, CVODE Adams and BDF): the frozen eigenvalues at
+# t = 2 s are those of `lvsim linearize` at 2 s (closed loop, the same Jacobian and trim); -j 1 and
 # -j 2 give bitwise-identical study files; a study killed after its first run and restarted
 # finishes with the same file; the file opens in xarray on its named dimensions; the stability
 # polynomials of validation/study_report.py reproduce known closed forms; bad input is one line
@@ -24,19 +24,19 @@ grep -q "2/2 runs, elapsed" "$W/j1.err" || fail "no progress line"
 "$LVSIM" study stiffness "$STUDY" -o "$W/j2" -j 2 --no-report 2> /dev/null || fail "-j 2 study"
 same "$W/j1/study.h5" "$W/j2/study.h5"
 
-# 2. The frozen modes at 5 s are linearize's closed-loop eigenvalues at 5 s, with the same groups.
-"$LVSIM" linearize "$SRC/tests/data/case_small.toml" --times 5 --points 5 -o "$W/lin.h5" > /dev/null || fail "linearize"
+# 2. The frozen modes at 2 s are linearize's closed-loop eigenvalues at 2 s, with the same groups.
+"$LVSIM" linearize "$SRC/tests/data/case_small.toml" --times 2 --points 5 -o "$W/lin.h5" > /dev/null || fail "linearize"
 $PY - "$W/j1/study.h5" "$W/lin.h5" <<'PYEOF' || fail "frozen modes differ from linearize"
 import sys, h5py, numpy as np
 s, l = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-k = list(s["frozen/time"][()]).index(5.0)
+k = list(s["frozen/time"][()]).index(2.0)
 a = sorted(zip(s["frozen/re"][k], s["frozen/im"][k], s["frozen/group"][k]))
 b = sorted(zip(l["linear/closed_real"][0], l["linear/closed_imag"][0], l["linear/closed_group"][0]))
 assert a == b, (a[:3], b[:3])  # the same Jacobian and eigensolver: bitwise
 om, ze = s["frozen/omega"][k], s["frozen/zeta"][k]
 assert np.array_equal(om, np.abs(s["frozen/re"][k] + 1j * s["frozen/im"][k]))
 assert np.allclose(ze, -s["frozen/re"][k] / om, rtol=0, atol=0)
-print("frozen modes at 5 s = linearize's: %d eigenvalues" % len(a))
+print("frozen modes at 2 s = linearize's: %d eigenvalues" % len(a))
 PYEOF
 
 # 3. Kill after the first stored run (-j 1), restart, same file.
@@ -57,7 +57,7 @@ same "$W/j1/study.h5" "$W/k/study.h5"
 $PY - "$W/j1/study.h5" <<'PYEOF' || fail "xarray"
 import sys, xarray as xr, numpy as np
 fr = xr.open_dataset(sys.argv[1], group="frozen", engine="h5netcdf")
-assert fr.omega.dims == ("time", "mode") and list(fr.time.values) == [0.0, 5.0, 10.0], fr.time.values
+assert fr.omega.dims == ("time", "mode") and list(fr.time.values) == [0.0, 2.0, 4.0], fr.time.values
 assert (fr.stiffness_ratio > 0).all() and np.allclose(fr.stiffness_ratio, fr.stiffness_ratio_cascade, rtol=1e-6)
 cv = xr.open_dataset(sys.argv[1], group="cvode", engine="h5netcdf")
 assert cv.steps.dims == ("run",) and list(cv.method.values) == [0, 1]
@@ -112,15 +112,15 @@ sed "s#\"../../tests#\"$SRC/tests#" "$STUDY" > "$W/base.toml"
 { cat "$W/base.toml"; echo "colour = 1"; } > "$W/unknown.toml"
 sed 's/^rtol = .*/rtol = []/' "$W/base.toml" > "$W/empty.toml"
 sed 's/^every = .*/times = []/' "$W/base.toml" > "$W/notimes.toml"
-sed 's/^every = .*/every = 5.0\ntimes = [1.0]/' "$W/base.toml" > "$W/both.toml"
-sed 's/^every = .*/times = [1.0, 11.0]/' "$W/base.toml" > "$W/outside.toml"
+sed 's/^every = .*/every = 2.0\ntimes = [1.0]/' "$W/base.toml" > "$W/both.toml"
+sed 's/^every = .*/times = [1.0, 5.0]/' "$W/base.toml" > "$W/outside.toml"
 { cat "$W/base.toml"; echo 'atol = ["scaled"]'; } > "$W/scaled.toml"
 { cat "$W/base.toml"; echo '[reference]'; echo 'resolve = 1e-7'; } > "$W/reference.toml"
 bad unknown "colour"
 bad empty "grid\[1\].rtol: empty list"
 bad notimes "times: empty list"
 bad both "every: give exactly one of"
-bad outside "times: t = 11 s is outside the span"
+bad outside "times: t = 5 s is outside the span"
 bad scaled "atol: a stiffness study's runs use the scalar atol"
 bad reference "reference"
 echo "check_study_stiffness: ok"
