@@ -58,7 +58,7 @@ FrozenLinearization linearizeAt(ClosedLoopVehicle& model, double t, const TrimSp
 // the open and closed loops.
 std::vector<double> modalFrequencies(const FrozenLinearization& f);
 
-// A frozen time on a frequency grid: L(jw) (loopResponse, the function tests/test_linear_loop.cpp
+// A frozen time on a frequency grid: L(jw) (loopResponse, the function tests/sim/test_linear_loop.cpp
 // checks against the simulation), every crossing with its class, and for each bending and slosh
 // group its least damped oscillatory open-loop pole's frequency and the loop gain there,
 // 20 log10 |L(j w)| (dB; NaN if the group has no such pole): a gain-stabilized mode's margin is
