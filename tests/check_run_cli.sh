@@ -76,6 +76,18 @@ bad_override "--table: applies to ARKODE only" --table ARKODE_VERNER_8_5_6
 bad_override "--table: unknown ARKODE table 'ARKODE_DOPRI'" --solver arkode --table ARKODE_DOPRI
 bad_override "--method: applies to CVODE only" --solver arkode --method adams
 bad_override "--solver: unknown integrator 'lsoda'" --solver lsoda
+bad_override "--breakpoints: applies to CVODE and ARKODE only" --solver rkg --dt 0.001 --breakpoints stop
+bad_override "--method: applies to CVODE only" --solver rkg --dt 0.001 --method bdf
+bad_override "--rtol: must be finite and > 0, got -1e-6" --rtol -1e-6
+bad_override "--dt: must be finite and > 0, got inf" --solver rkg --dt inf
+bad_override "--rtol: must be finite and > 0, got 0" --solver arkode --rtol 0
+# --method must leave the case's own BDF-only settings valid (not drop them).
+sed -e "s|^vehicle = .*|vehicle = \"$(cd "$src" && pwd)/tests/data/vehicle_small.toml\"|" -e 's|^kind = "cvode"|&\nstald = true|' \
+  "$src/tests/data/case_small.toml" > "$tmp/stald.toml"
+rm -f "$tmp/bad.h5"
+"$lvsim" run "$tmp/stald.toml" -o "$tmp/bad.h5" --method adams 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -qF -- "--method: adams, but the case sets solver.stald = true" "$tmp/err" \
+  && [ ! -e "$tmp/bad.h5" ] || fail "--method adams on a STALD case: rc $rc: $(cat "$tmp/err")"
 
 "$lvsim" run "$src/tests/data/case_fail.toml" -o "$tmp/fail.h5" -q 2> "$tmp/err"; rc=$?  # -q: no placeholder warning
 [ $rc -eq 3 ] || fail "forced failure exit code $rc (expected 3)"

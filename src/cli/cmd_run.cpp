@@ -25,18 +25,24 @@ struct RunArgs {
               *breakpoints_opt = nullptr;
 };
 
-// An override the chosen integrator does not read is an error, not silently dropped.
-void requireKind(const RunCase& c, const CLI::Option* opt, std::initializer_list<SolverKind> kinds, const char* who) {
-  if (opt->count() == 0) return;
-  for (SolverKind k : kinds)
-    if (c.solver == k) return;
-  throw InputError("", opt->get_name(), 0, std::string("applies to ") + who + " only, but the integrator is " +
-                                               integratorName(c));
+// An override the chosen integrator does not read is an error, not silently dropped (the same
+// ownership table as the case file's [solver] keys).
+void requireApplies(const RunCase& c, const CLI::Option* opt) {
+  if (opt->count()) requireSolverKey(c, opt->get_name().substr(2), opt->get_name());
 }
 
 double positiveFinite(const CLI::Option* opt, double v) {
   if (!(std::isfinite(v) && v > 0)) throw InputError("", opt->get_name(), 0, "must be finite and > 0, got " + opt->as<std::string>());
   return v;
+}
+
+// --method: the case's BDF-only or order settings must still hold for the new method.
+void overrideMethod(const std::string& method, CvodeOptions& o) {
+  o.method = method == "adams" ? CvodeMethod::adams : CvodeMethod::bdf;
+  if (o.stald && o.method != CvodeMethod::bdf)
+    throw InputError("", "--method", 0, method + ", but the case sets solver.stald = true (BDF only)");
+  if (o.method == CvodeMethod::bdf && o.max_order > 5)
+    throw InputError("", "--method", 0, "bdf, but the case sets solver.max_order = " + std::to_string(o.max_order) + " (BDF: 1..5)");
 }
 
 // Command-line overrides of the case file (recorded in the output's command_line and /config).
@@ -45,14 +51,8 @@ void applyOverrides(const RunArgs& a, RunCase& c) {
   else if (a.solver == "arkode") c.solver = SolverKind::Arkode;
   else if (a.solver == "rkg") c.solver = SolverKind::Rkg;
   else if (!a.solver.empty()) throw InputError("", "--solver", 0, "unknown integrator '" + a.solver + "' (cvode, arkode, rkg)");
-  requireKind(c, a.method_opt, {SolverKind::Cvode}, "CVODE");
-  requireKind(c, a.table_opt, {SolverKind::Arkode}, "ARKODE");
-  requireKind(c, a.dt_opt, {SolverKind::Rkg}, "RKG");
-  requireKind(c, a.rtol_opt, {SolverKind::Cvode, SolverKind::Arkode}, "CVODE and ARKODE");
-  requireKind(c, a.breakpoints_opt, {SolverKind::Cvode, SolverKind::Arkode}, "CVODE and ARKODE");
-  if (a.method == "bdf") c.cvode.method = CvodeMethod::bdf;
-  if (a.method == "adams") c.cvode.method = CvodeMethod::adams;
-  if (c.cvode.method == CvodeMethod::adams) c.cvode.stald = false;  // STALD is a BDF option
+  for (const CLI::Option* opt : {a.method_opt, a.table_opt, a.dt_opt, a.rtol_opt, a.breakpoints_opt}) requireApplies(c, opt);
+  if (a.method_opt->count()) overrideMethod(a.method, c.cvode);
   if (a.table_opt->count()) {
     if (!findArkodeTable(a.table)) throw InputError("", "--table", 0, "unknown ARKODE table '" + a.table + "'");
     c.arkode.table = a.table;

@@ -311,16 +311,24 @@ AeroConfig readAero(const TomlSection& s, RunCase& rc) {
 
 // Which integrators read which [solver] keys (a key of another integrator is an error).
 struct SolverKeys {
-  const char* owner;  // for the message: "is OWNER, but ..."
+  const char* owner;    // for the file's message: "is OWNER, but ..."
+  const char* readers;  // for an override's: "applies to READERS only, but ..."
   std::set<SolverKind> kinds;
   std::set<std::string> keys;
 };
 const SolverKeys kSolverKeys[] = {
-    {"a CVODE option", {SolverKind::Cvode}, {"method", "max_order", "stald", "linear_solver", "jacobian"}},
-    {"a CVODE option (and an ARKODE one)", {SolverKind::Cvode, SolverKind::Arkode},
+    {"a CVODE option", "CVODE", {SolverKind::Cvode}, {"method", "max_order", "stald", "linear_solver", "jacobian"}},
+    {"a CVODE option (and an ARKODE one)", "CVODE and ARKODE", {SolverKind::Cvode, SolverKind::Arkode},
      {"rtol", "atol", "h0", "hmin", "hmax", "max_steps", "breakpoints"}},
-    {"an ARKODE option", {SolverKind::Arkode}, {"table", "fixed_step"}},
-    {"an RKG option", {SolverKind::Rkg}, {"dt", "rule", "form", "coefficients"}}};
+    {"an ARKODE option", "ARKODE", {SolverKind::Arkode}, {"table", "fixed_step"}},
+    {"an RKG option", "RKG", {SolverKind::Rkg}, {"dt", "rule", "form", "coefficients"}}};
+
+// The group of kSolverKeys that owns `key` (nullptr: every integrator reads it).
+const SolverKeys* solverKeyGroup(const std::string& key) {
+  for (const SolverKeys& group : kSolverKeys)
+    if (group.keys.count(key)) return &group;
+  return nullptr;
+}
 
 // The keys CVODE and ARKODE share (tolerances, step bounds, work limit, breakpoint policy).
 template <class Options>
@@ -505,6 +513,13 @@ RunCase readRunCase(const std::string& file) {
   root.finish();
   checkRunLimits(rc);
   return rc;
+}
+
+void requireSolverKey(const RunCase& c, const std::string& key, const std::string& option) {
+  const SolverKeys* group = solverKeyGroup(key);
+  if (group && !group->kinds.count(c.solver))
+    throw InputError("", option, 0, std::string("applies to ") + group->readers + " only, but the integrator is " +
+                                        integratorName(c));
 }
 
 AccelMethod accelMethodOf(const RunCase& c) {

@@ -26,6 +26,10 @@ RunCase readRunCase(const std::string& file);
 // Every resolved setting as flat "section.key" -> text, for the /config group of output files.
 std::map<std::string, std::string> runCaseAttributes(const RunCase& c);
 
+// An override of the [solver] key `key` (the command line's `option`) that c's integrator does not
+// read is an error, as the key itself in the case file is: throws InputError naming the option.
+void requireSolverKey(const RunCase& c, const std::string& key, const std::string& option);
+
 // The right-hand-side method a case uses: LU on CVODE, the cascade (exact or tables) on RKG.
 AccelMethod accelMethodOf(const RunCase& c);
 // Resource limits (io/input_limits.hpp): RKG step count and output samples. Throws InputError
