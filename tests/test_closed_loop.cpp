@@ -504,7 +504,7 @@ TEST(GimbalStop, DrivenIntoTheStopSticksAndReleases) {
 
 TEST(GimbalStop, Clamp1967RuleClampsAfterTheStep) {
   StopConfig stop;
-  stop.rule = StopEquations::Clamp1967;
+  stop.rule = StopRule::clamp1967;
   ClosedLoopVehicle v = makeVehicle({}, stop);
   EXPECT_EQ(v.numWitnesses(), 0);  // free equations throughout
   Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());

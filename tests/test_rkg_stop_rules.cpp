@@ -22,9 +22,9 @@ Case stopCase(AccelMethod accel) {
   return k;
 }
 
-ClosedLoopVehicle vehicle(AccelMethod accel, StopEquations eq = StopEquations::Event) {
+ClosedLoopVehicle vehicle(AccelMethod accel, StopRule rule = StopRule::held) {
   StopConfig stop;
-  stop.rule = eq;
+  stop.rule = rule;
   return makeVehicle(stopCase(accel), stop);
 }
 
@@ -69,8 +69,7 @@ Reference cvode(const Eigen::VectorXd& y0, double t0, double t1) {
 }
 
 Eigen::VectorXd rkg(StopRule rule, const Eigen::VectorXd& y0, double t0, double t1, double dt) {
-  ClosedLoopVehicle v = vehicle(AccelMethod::CascadeExact,
-                                rule == StopRule::clamp1967 ? StopEquations::Clamp1967 : StopEquations::Event);
+  ClosedLoopVehicle v = vehicle(AccelMethod::CascadeExact, rule);
   RkgOptions o;
   o.dt = dt, o.t_end = t1, o.rule = rule;
   Eigen::VectorXd y = y0;

@@ -83,7 +83,7 @@ TEST(RunCase, SaturnReferenceCase) {
   EXPECT_EQ(g.breakpoints(), (std::vector<double>{105.63, 130.63}));
   EXPECT_DOUBLE_EQ(c.stop.beta_max, 5.15 * kDeg);
   EXPECT_EQ(c.stop.impact, ImpactLaw::Seed);
-  EXPECT_EQ(c.stop.rule, StopEquations::Event);
+  EXPECT_EQ(c.stop.rule, StopRule::held);
   EXPECT_EQ(c.wind.kind, "synthetic");
   EXPECT_EQ(c.wind.trigger, WindTrigger::MaxQ);
   EXPECT_TRUE(fs::exists(c.wind.profile_file));
@@ -172,7 +172,7 @@ F_N_1 = 0.0
   EXPECT_EQ(c.solver, SolverKind::Rkg);
   EXPECT_EQ(c.rkg.dt, 0.002);
   EXPECT_EQ(c.rkg.rule, StopRule::clamp1967);
-  EXPECT_EQ(c.stop.rule, StopEquations::Clamp1967);  // follows the solver rule when not given
+  EXPECT_EQ(c.stop.rule, StopRule::clamp1967);  // follows the solver rule when not given
   EXPECT_EQ(c.options.accel, AccelMethod::CascadeTables);
   EXPECT_EQ(c.rkg.output_dt, 0.01);
   EXPECT_EQ(c.rkg.t_end, 10.0);

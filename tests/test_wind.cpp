@@ -376,7 +376,7 @@ TEST(WindToml, CaseTableChoosesProfile) {
   EXPECT_EQ(c.trigger, WindTrigger::Mach1);
   EXPECT_EQ(c.plane, WindPlane::Yaw);
   const ReferenceTrajectory tr = syntheticTrajectory();
-  const WindSetup s = buildWindSetup(c, &tr);
+  const WindSetup s = buildWindSetup(readWindSpec(c), &tr);
   EXPECT_NEAR(s.t_ref, 49.5, 1e-9);
   EXPECT_NEAR(s.h_ref, 7351.5, 1e-6);
   EXPECT_TRUE(s.placeholder);

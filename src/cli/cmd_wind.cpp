@@ -11,9 +11,9 @@
 #include "io/input_limits.hpp"
 #include "io/output_file.hpp"
 #include "cli/verbosity.hpp"
-#include "io/h5file.hpp"
 #include "io/vehicle_toml.hpp"
 #include "io/wind_io.hpp"
+#include "io/wind_output.hpp"
 #include "model/format.hpp"
 
 namespace lvsim {
@@ -50,38 +50,6 @@ ReferenceTrajectory vehicleTrajectory(const std::string& file, Interp interp) {
   return ReferenceTrajectory::fromColumns(v.nodes, h, V, M, q, chi, interp);
 }
 
-// HDF5 output: /profile (altitude scale) and, with a trajectory, /alpha_w (time scale).
-void writeWindH5(const std::string& path, const WindSetup& s, const WindExcitation* w, const Table1D* alpha,
-                 const ProvenanceAttrs& prov) {
-  H5Writer out(path);
-  writeProvenance(out, prov);
-  out.setStringAttr("/", "wind", s.description);
-  out.setIntAttr("/", "placeholder", s.placeholder ? 1 : 0);
-  const auto& h = s.profile.speed.x();
-  out.writeScale("profile", "altitude", h, "m", "altitude");
-  out.writeSeries("profile", "speed", "altitude", s.profile.speed.y(), "m/s", "wind speed");
-  if (s.profile.hasDirection()) {
-    std::vector<double> dir;
-    for (double x : h) dir.push_back(s.profile.directionFromAt(x));
-    out.writeSeries("profile", "direction_from", "altitude", dir, "deg", "wind direction (from, meteorological)");
-  }
-  if (w && alpha) {
-    const auto& t = alpha->x();
-    std::vector<double> alt, V, chi, Vw;
-    for (double x : t) {
-      alt.push_back(w->trajectory().altitude(x)), V.push_back(w->trajectory().V(x));
-      chi.push_back(w->trajectory().chi_c(x)), Vw.push_back(w->windComponent(alt.back()));
-    }
-    out.writeScale("alpha_w", "time", t, "s", "flight time");
-    out.writeSeries("alpha_w", "altitude", "time", alt, "m", "altitude of the reference trajectory");
-    out.writeSeries("alpha_w", "V", "time", V, "m/s", "reference speed");
-    out.writeSeries("alpha_w", "chi_c", "time", chi, "rad", "commanded pitch attitude from vertical");
-    out.writeSeries("alpha_w", "V_w", "time", Vw, "m/s", "wind component in the plane of the run");
-    out.writeSeries("alpha_w", "alpha_w", "time", alpha->y(), "rad", "wind angle");
-  }
-  out.commit();
-}
-
 void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
   WindCase c;
   const bool csv = o.profile.size() >= 4 && o.profile.compare(o.profile.size() - 4, 4, ".csv") == 0;
@@ -100,7 +68,8 @@ void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
   if (!o.trajectory.empty() && !o.vehicle.empty()) throw std::invalid_argument("give --trajectory or --vehicle, not both");
   if (!o.trajectory.empty()) traj = readTrajectoryCsv(o.trajectory, interp);
   if (!o.vehicle.empty()) traj = vehicleTrajectory(o.vehicle, interp);
-  const WindSetup s = buildWindSetup(c, traj ? &*traj : nullptr);
+  const WindSpec spec = readWindSpec(c);
+  const WindSetup s = buildWindSetup(spec, traj ? &*traj : nullptr);
   if (s.placeholder && verbosity() != Verbosity::quiet)
     std::cerr << "lvsim wind: WARNING: " << c.profile_file << " is flagged placeholder (not criteria data)\n";
 
@@ -114,7 +83,7 @@ void runWind(const WindOptions& o, const ProvenanceAttrs& prov) {
     if (!o.h5.empty()) writeWindH5(o.h5, s, nullptr, nullptr, prov);
   } else {
     if (!traj) throw std::invalid_argument("--what alpha needs --trajectory or --vehicle");
-    const WindExcitation w = makeWindExcitation(c, s, *traj);
+    const WindExcitation w = makeWindExcitation(spec, s, *traj);
     comments.push_back("plane " + toString(c.plane) + ", sign " + std::to_string(o.sign) +
                        "; alpha_w = atan2(V_w cos chi_c, V - V_w sin chi_c) (pitch), atan2(V_w, V) (yaw)");
     const Table1D alpha = w.alphaWTable(sampleTimes(*traj, o.dt));

@@ -29,14 +29,15 @@ const Names<Variant> kVariant{{"resolved", Variant::Resolved}, {"1967-literal", 
 const Names<Interp> kInterp{{"linear", Interp::Linear}, {"cubic", Interp::Cubic}};
 const Names<NotchOption> kNotch{{"A", NotchOption::A}, {"B", NotchOption::B}, {"C", NotchOption::C}};
 const Names<ImpactLaw> kImpact{{"seed", ImpactLaw::Seed}, {"momentum", ImpactLaw::Momentum}};
-const Names<StopEquations> kStopEq{{"event", StopEquations::Event}, {"1967-clamp", StopEquations::Clamp1967}};
+// [stop] rule restates the one stop rule (solver.rule) from the model's side: clamp or events.
+const Names<bool> kStopClamp{{"event", false}, {"1967-clamp", true}};
 const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"arkode", SolverKind::Arkode}, {"rkg", SolverKind::Rkg}};
 const Names<CvodeMethod> kMethod{{"bdf", CvodeMethod::bdf}, {"adams", CvodeMethod::adams}};
 const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
 const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", JacobianKind::dq}};
 const Names<BreakpointPolicy> kBreak{
     {"ignore", BreakpointPolicy::ignore}, {"stop", BreakpointPolicy::stop}, {"reinit", BreakpointPolicy::reinit}};
-const Names<StopRule> kRule{{"held", StopRule::held}, {"located", StopRule::located}, {"1967-clamp", StopRule::clamp1967}};
+const Names<StopRule>& kRule = stopRuleNames();
 const Names<RkgForm> kForm{{"gill", RkgForm::gill}, {"butcher", RkgForm::butcher}};
 const Names<RkgCoefficients> kCoef{{"exact", RkgCoefficients::Exact}, {"tables", RkgCoefficients::Tables}};
 const Names<AccelMethod> kAccel{
@@ -243,17 +244,17 @@ ControlConfig readControl(const TomlSection& s) {
 // ---------------- [stop], [aero] ----------------
 
 StopConfig readStop(const TomlSection& s, const RunCase& rc) {
-  StopConfig c;
+  StopConfig c = rc.stop;  // the rule, set with the solver's (setStopRule)
   c.enabled = flagOr(s, "enabled", true);
   if (s.has("beta_max")) c.beta_max = s.quantity("beta_max", Kind::Angle);
   if (!(c.beta_max > 0 && c.beta_max < M_PI / 2)) s.fail("beta_max", "must lie in (0, 90) deg");
   c.impact = pick(s, "impact", kImpact, ImpactLaw::Seed);
   c.release_eps = nonNegativeOr(s, "release_eps", 0.0);
-  const bool clampRun = rc.solver == SolverKind::Rkg && rc.rkg.rule == StopRule::clamp1967;
-  c.rule = pick(s, "rule", kStopEq, clampRun ? StopEquations::Clamp1967 : StopEquations::Event);
-  if (c.rule == StopEquations::Clamp1967 && !clampRun)
+  const bool clampRun = rc.solver == SolverKind::Rkg && c.rule == StopRule::clamp1967;
+  const bool clamp = pick(s, "rule", kStopClamp, clampRun);
+  if (clamp && !clampRun)
     s.fail("rule", "\"1967-clamp\" is an RKG study mode: needs solver.kind = \"rkg\" and solver.rule = \"1967-clamp\"");
-  if (c.rule == StopEquations::Event && clampRun)
+  if (!clamp && clampRun)
     s.fail("rule", "\"event\" contradicts solver.rule = \"1967-clamp\" (use \"1967-clamp\" or omit the key)");
   s.finish();
   return c;
@@ -390,7 +391,7 @@ void readSolver(const TomlSection& s, RunCase& rc) {
   if (rc.solver == SolverKind::Rkg) {
     rc.rkg.dt = s.number("dt");
     if (!(rc.rkg.dt > 0)) s.fail("dt", "must be > 0");
-    rc.rkg.rule = pick(s, "rule", kRule, StopRule::held);
+    setStopRule(rc, pick(s, "rule", kRule, StopRule::held));
     rc.rkg.form = pick(s, "form", kForm, RkgForm::gill);
     rc.rkg_coefficients = pick(s, "coefficients", kCoef, RkgCoefficients::Exact);
   }
@@ -558,7 +559,7 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   a["stop.beta_max"] = text(c.stop.beta_max);
   a["stop.impact"] = nameOf(kImpact, c.stop.impact);
   a["stop.release_eps"] = text(c.stop.release_eps);
-  a["stop.rule"] = nameOf(kStopEq, c.stop.rule);
+  a["stop.rule"] = nameOf(kStopClamp, c.stop.rule == StopRule::clamp1967);
   a["aero.nonlinear"] = text(c.aero.nonlinear);
   a["aero.table"] = c.aero_table;
   a["aero.alpha_up"] = text(c.aero.alpha_up);
@@ -611,11 +612,12 @@ WindAngleSource windAngleSource(const RunCase& c, WindSetup* resolved) {
   if (c.wind.kind == "none") return {};
   return [c, resolved](const ReferenceTrajectory& traj, const std::vector<double>& times, std::string& description) {
     try {
-      const WindSetup setup = buildWindSetup(c.wind, &traj);
+      const WindSpec spec = readWindSpec(c.wind);
+      const WindSetup setup = buildWindSetup(spec, &traj);
       description = setup.description;
       if (resolved) *resolved = setup;
       // alpha_w at the given knots plus every profile breakpoint crossed (alphaWTable adds them).
-      return makeWindExcitation(c.wind, setup, traj).alphaWTable(times);
+      return makeWindExcitation(spec, setup, traj).alphaWTable(times);
     } catch (const InputError& e) {  // the profile file's own error, located in the case as well
       throw InputError(c.file, "wind.profile", 0, e.what());
     } catch (const std::exception& e) {

@@ -349,47 +349,10 @@ ReferenceTrajectory readTrajectoryCsv(const std::string& path, Interp interp) {
   }
 }
 
-WindTrigger parseWindTrigger(const std::string& s) {
-  static const std::map<std::string, WindTrigger> m{{"mach1", WindTrigger::Mach1},
-                                                    {"max_qalpha", WindTrigger::MaxQAlpha},
-                                                    {"max_q", WindTrigger::MaxQ},
-                                                    {"max_qdot", WindTrigger::MaxQdot},
-                                                    {"mach2", WindTrigger::Mach2}};
-  const auto it = m.find(s);
-  if (it == m.end()) throw std::invalid_argument("unknown wind trigger '" + s + "' (mach1, max_qalpha, max_q, max_qdot, mach2)");
-  return it->second;
-}
-
-WindPlane parseWindPlane(const std::string& s) {
-  if (s == "pitch") return WindPlane::Pitch;
-  if (s == "yaw") return WindPlane::Yaw;
-  throw std::invalid_argument("unknown wind plane '" + s + "' (pitch, yaw)");
-}
-
-std::string toString(WindTrigger t) {
-  switch (t) {
-    case WindTrigger::Mach1: return "mach1";
-    case WindTrigger::MaxQAlpha: return "max_qalpha";
-    case WindTrigger::MaxQ: return "max_q";
-    case WindTrigger::MaxQdot: return "max_qdot";
-    case WindTrigger::Mach2: return "mach2";
-  }
-  return "?";
-}
-
-std::string toString(WindPlane p) { return p == WindPlane::Pitch ? "pitch" : "yaw"; }
-
 WindCase parseWindCase(const toml::table& wind, const std::string& case_file) {
   TomlReader r(case_file);
   r.allowOnly(wind, "wind.", {"kind", "profile", "envelope", "trigger", "h_ref_km", "plane", "azimuth_deg", "sign"});
   WindCase c;
-  c.kind = r.string(wind, "kind", "wind.kind");
-  if (c.kind != "none" && c.kind != "synthetic" && c.kind != "reversed_shear" && c.kind != "measured")
-    throw InputError(case_file, "wind.kind", lineOf(*wind.get("kind")),
-                     "unknown kind '" + c.kind + "' (none, synthetic, reversed_shear, measured)");
-  if (c.kind == "none") return c;
-  const std::filesystem::path prof = r.string(wind, "profile", "wind.profile");
-  c.profile_file = (prof.is_absolute() ? prof : std::filesystem::path(case_file).parent_path() / prof).string();
   auto choice = [&](const char* key, auto parse, auto& out) {
     if (const toml::node* n = wind.get(key)) {
       try {
@@ -399,6 +362,11 @@ WindCase parseWindCase(const toml::table& wind, const std::string& case_file) {
       }
     }
   };
+  r.string(wind, "kind", "wind.kind");  // required
+  choice("kind", [](const std::string& k) { return toString(parseWindKind(k)); }, c.kind);
+  if (c.kind == "none") return c;
+  const std::filesystem::path prof = r.string(wind, "profile", "wind.profile");
+  c.profile_file = (prof.is_absolute() ? prof : std::filesystem::path(case_file).parent_path() / prof).string();
   choice("trigger", parseWindTrigger, c.trigger);
   choice("plane", parseWindPlane, c.plane);
   if (wind.get("envelope")) c.envelope = r.string(wind, "envelope", "wind.envelope");
@@ -413,45 +381,23 @@ WindCase parseWindCase(const toml::table& wind, const std::string& case_file) {
   return c;
 }
 
-WindSetup buildWindSetup(const WindCase& c, const ReferenceTrajectory* traj) {
-  WindSetup s;
-  if (c.kind == "none") {
-    s.profile = calmProfile();
-    s.description = "no wind";
-    return s;
-  }
-  if (c.kind == "measured") {
-    s.profile = readMeasuredWindCsv(c.profile_file);
-    s.description = "measured profile " + c.profile_file + ", azimuth " + std::to_string(c.azimuth_deg) + " deg";
-    return s;
-  }
-  if (c.kind != "synthetic" && c.kind != "reversed_shear")
-    throw std::invalid_argument("unknown wind kind '" + c.kind + "'");
-  const SyntheticWindData data = readSyntheticWindFile(c.profile_file);
-  const SyntheticSpec spec = data.spec(c.envelope);
-  std::string where;
-  if (std::isfinite(c.h_ref)) {
-    s.h_ref = c.h_ref;
-    where = "h_ref given";
-  } else {
-    if (!traj) throw std::invalid_argument("a " + c.kind + " wind needs a reference trajectory or h_ref");
-    s.t_ref = triggerTime(*traj, c.trigger, spec, c.plane, c.sign);
-    s.h_ref = traj->altitude(s.t_ref);
-    where = "trigger " + toString(c.trigger) + " at t = " + std::to_string(s.t_ref) + " s";
-  }
+WindSpec readWindSpec(const WindCase& c) {
+  WindSpec s;
+  static_cast<WindPlacement&>(s) = c;
   try {
-    s.profile = c.kind == "synthetic" ? syntheticProfile(spec, s.h_ref) : reversedShearProfile(spec, s.h_ref);
+    s.kind = parseWindKind(c.kind);
   } catch (const std::invalid_argument& e) {
-    throw InputError(c.profile_file, "", 0, e.what());
+    throw InputError("", "wind.kind", 0, e.what());
   }
-  s.placeholder = data.placeholder;
-  s.description = c.kind + " profile " + c.profile_file + ", envelope " + c.envelope + ", h_ref = " +
-                  std::to_string(s.h_ref) + " m (" + where + ")" + (data.placeholder ? ", PLACEHOLDER DATA" : "");
+  s.source = c.profile_file;
+  s.envelope = c.envelope;
+  if (s.kind == WindKind::Measured) s.measured = readMeasuredWindCsv(c.profile_file);
+  if (s.kind == WindKind::Synthetic || s.kind == WindKind::ReversedShear) {
+    const SyntheticWindData data = readSyntheticWindFile(c.profile_file);
+    s.synthetic = data.spec(c.envelope);
+    s.placeholder = data.placeholder;
+  }
   return s;
-}
-
-WindExcitation makeWindExcitation(const WindCase& c, const WindSetup& s, const ReferenceTrajectory& traj) {
-  return WindExcitation(s.profile, traj, c.plane, c.azimuth_deg, c.sign);
 }
 
 void writeWindProfileCsv(std::ostream& os, const WindProfile& p, const std::vector<std::string>& comments) {

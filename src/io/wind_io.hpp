@@ -40,37 +40,21 @@ WindProfile readMeasuredWindCsv(const std::string& path);
 // q[Pa|kPa|lbf/ft2], chi_c[deg|rad]; t strictly increasing.
 ReferenceTrajectory readTrajectoryCsv(const std::string& path, Interp interp = Interp::Linear);
 
-WindTrigger parseWindTrigger(const std::string& s);  // mach1, max_qalpha, max_q, max_qdot, mach2
-WindPlane parseWindPlane(const std::string& s);      // pitch, yaw
-std::string toString(WindTrigger t);
-std::string toString(WindPlane p);
-
-// One wind case (the [wind] table of a case file, or the `lvsim wind` options).
-struct WindCase {
-  std::string kind = "none";  // none, synthetic, reversed_shear, measured
+// One wind case (the [wind] table of a case file, or the `lvsim wind` options): the data file's
+// name and the placement (model/wind.hpp).
+struct WindCase : WindPlacement {
+  std::string kind = "none";  // parseWindKind's names: none, synthetic, reversed_shear, measured
   std::string profile_file;   // TOML data file (synthetic, reversed_shear) or CSV (measured)
   std::string envelope = "annual";
-  WindTrigger trigger = WindTrigger::MaxQAlpha;
-  double h_ref = std::numeric_limits<double>::quiet_NaN();  // m; finite: overrides the trigger
-  WindPlane plane = WindPlane::Pitch;
-  double azimuth_deg = std::numeric_limits<double>::quiet_NaN();  // flight azimuth, measured profiles
-  double sign = 1.0;
 };
 
 // Keys: kind, profile (path relative to the case file's directory), envelope, trigger, h_ref_km, plane,
 // azimuth_deg, sign. Unknown keys are errors.
 WindCase parseWindCase(const toml::table& wind, const std::string& case_file);
 
-// The profile of a case. traj may be null when no trigger is needed (kind none/measured, or h_ref given).
-struct WindSetup {
-  WindProfile profile;
-  double t_ref = std::numeric_limits<double>::quiet_NaN();  // trigger time (s), synthetic kinds
-  double h_ref = std::numeric_limits<double>::quiet_NaN();  // reference altitude (m)
-  bool placeholder = false;                                 // the data file's placeholder flag
-  std::string description;                                  // one line for listings and CSV headers
-};
-WindSetup buildWindSetup(const WindCase& c, const ReferenceTrajectory* traj);
-WindExcitation makeWindExcitation(const WindCase& c, const WindSetup& s, const ReferenceTrajectory& traj);
+// The case with its data file read (the profile CSV, or the synthetic data file with its envelope),
+// for the model's buildWindSetup. Errors: InputError naming the data file.
+WindSpec readWindSpec(const WindCase& c);
 
 // CSV output ('#' comment lines first). Profile: altitude[m],speed[m/s][,direction[deg]] at its knots.
 void writeWindProfileCsv(std::ostream& os, const WindProfile& p, const std::vector<std::string>& comments);

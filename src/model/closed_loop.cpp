@@ -529,7 +529,7 @@ Linearization ClosedLoopVehicle::linearize(double t, const double* y) {
 // Modes, witnesses and resets (notes §5)
 
 namespace {
-bool stopEvents(const StopConfig& s) { return s.enabled && s.rule == StopEquations::Event; }
+bool stopEvents(const StopConfig& s) { return s.enabled && s.rule != StopRule::clamp1967; }
 }  // namespace
 
 const ClosedLoopVehicle::Witness& ClosedLoopVehicle::WitnessSet::at(int i) const {
@@ -656,7 +656,7 @@ bool ClosedLoopVehicle::checkModeExit(double t, Eigen::VectorXd& y, EventRecord&
 }
 
 bool ClosedLoopVehicle::postStep(double /*t*/, Eigen::VectorXd& y) {
-  if (!stop_.enabled || stop_.rule != StopEquations::Clamp1967 || std::abs(y(kBeta)) <= stop_.beta_max) return false;
+  if (!stop_.enabled || stop_.rule != StopRule::clamp1967 || std::abs(y(kBeta)) <= stop_.beta_max) return false;
   y(kBeta) = std::copysign(stop_.beta_max, y(kBeta));  // seed: beta = sign(beta) 5.15 deg, beta' = 0
   y(kDof + kBeta) = 0.0;
   return true;

@@ -27,6 +27,7 @@
 #include "model/gain_schedule.hpp"
 #include "model/hybrid_system.hpp"
 #include "model/mass_matrix.hpp"
+#include "model/stop_rule.hpp"
 #include "model/table.hpp"
 
 namespace lvsim {
@@ -78,14 +79,13 @@ struct ControlConfig {
 };
 
 enum class ImpactLaw { Seed, Momentum };
-enum class StopEquations { Event, Clamp1967 };  // Clamp1967: free equations + postStep clamp (RKG study)
 
 struct StopConfig {
   bool enabled = true;
   double beta_max = 5.15 * M_PI / 180.0;  // rad
   ImpactLaw impact = ImpactLaw::Seed;
   double release_eps = 0.0;  // release when s beta''_free < -eps (rad/s^2, >= 0)
-  StopEquations rule = StopEquations::Event;
+  StopRule rule = StopRule::held;  // clamp1967: free equations + postStep clamp (model/stop_rule.hpp)
 };
 
 // Nonlinear rigid-body aero (E26) at (t, alpha): normal-force coefficient and centre of pressure

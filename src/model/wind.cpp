@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace lvsim {
 
@@ -394,6 +395,87 @@ Table1D WindExcitation::alphaWTable(const std::vector<double>& times) const {
   std::vector<double> a(knots.size());
   for (std::size_t i = 0; i < knots.size(); ++i) a[i] = alphaW(knots[i]);
   return Table1D(knots, a);
+}
+
+// ---- A wind case ------------------------------------------------------------------------------------------
+
+namespace {
+
+template <class E>
+using Names = std::vector<std::pair<const char*, E>>;
+const Names<WindKind> kKinds{{"none", WindKind::None},
+                             {"synthetic", WindKind::Synthetic},
+                             {"reversed_shear", WindKind::ReversedShear},
+                             {"measured", WindKind::Measured}};
+const Names<WindTrigger> kTriggers{{"mach1", WindTrigger::Mach1},
+                                   {"max_qalpha", WindTrigger::MaxQAlpha},
+                                   {"max_q", WindTrigger::MaxQ},
+                                   {"max_qdot", WindTrigger::MaxQdot},
+                                   {"mach2", WindTrigger::Mach2}};
+const Names<WindPlane> kPlanes{{"pitch", WindPlane::Pitch}, {"yaw", WindPlane::Yaw}};
+
+template <class E>
+E parseName(const Names<E>& names, const std::string& s, const char* what) {
+  std::string list;
+  for (const auto& [n, e] : names) {
+    if (s == n) return e;
+    list += (list.empty() ? "" : ", ") + std::string(n);
+  }
+  throw std::invalid_argument("unknown " + std::string(what) + " '" + s + "' (" + list + ")");
+}
+
+template <class E>
+std::string nameOf(const Names<E>& names, E e) {
+  for (const auto& [n, v] : names)
+    if (v == e) return n;
+  return "?";
+}
+
+}  // namespace
+
+WindKind parseWindKind(const std::string& s) { return parseName(kKinds, s, "kind"); }
+WindTrigger parseWindTrigger(const std::string& s) { return parseName(kTriggers, s, "wind trigger"); }
+WindPlane parseWindPlane(const std::string& s) { return parseName(kPlanes, s, "wind plane"); }
+std::string toString(WindKind k) { return nameOf(kKinds, k); }
+std::string toString(WindTrigger t) { return nameOf(kTriggers, t); }
+std::string toString(WindPlane p) { return nameOf(kPlanes, p); }
+
+WindSetup buildWindSetup(const WindSpec& c, const ReferenceTrajectory* traj) {
+  WindSetup s;
+  if (c.kind == WindKind::None) {
+    s.profile = calmProfile();
+    s.description = "no wind";
+    return s;
+  }
+  if (c.kind == WindKind::Measured) {
+    s.profile = c.measured;
+    s.description = "measured profile " + c.source + ", azimuth " + std::to_string(c.azimuth_deg) + " deg";
+    return s;
+  }
+  std::string where;
+  if (std::isfinite(c.h_ref)) {
+    s.h_ref = c.h_ref;
+    where = "h_ref given";
+  } else {
+    if (!traj) throw std::invalid_argument("a " + toString(c.kind) + " wind needs a reference trajectory or h_ref");
+    s.t_ref = triggerTime(*traj, c.trigger, c.synthetic, c.plane, c.sign);
+    s.h_ref = traj->altitude(s.t_ref);
+    where = "trigger " + toString(c.trigger) + " at t = " + std::to_string(s.t_ref) + " s";
+  }
+  try {
+    s.profile = c.kind == WindKind::Synthetic ? syntheticProfile(c.synthetic, s.h_ref)
+                                              : reversedShearProfile(c.synthetic, s.h_ref);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(c.source + ": " + e.what());
+  }
+  s.placeholder = c.placeholder;
+  s.description = toString(c.kind) + " profile " + c.source + ", envelope " + c.envelope + ", h_ref = " +
+                  std::to_string(s.h_ref) + " m (" + where + ")" + (c.placeholder ? ", PLACEHOLDER DATA" : "");
+  return s;
+}
+
+WindExcitation makeWindExcitation(const WindSpec& spec, const WindSetup& s, const ReferenceTrajectory& traj) {
+  return WindExcitation(s.profile, traj, spec.plane, spec.azimuth_deg, spec.sign);
 }
 
 }  // namespace lvsim

@@ -159,4 +159,49 @@ class WindExcitation {
   double azimuth_deg_, sign_;
 };
 
+// ---- A wind case: its profile built from its data ----------------------------------------------------
+
+enum class WindKind { None, Synthetic, ReversedShear, Measured };
+
+// Names as case files and `lvsim wind` spell them (one table each for parsing and printing); the
+// parsers throw std::invalid_argument listing the names.
+WindKind parseWindKind(const std::string& s);        // none, synthetic, reversed_shear, measured
+WindTrigger parseWindTrigger(const std::string& s);  // mach1, max_qalpha, max_q, max_qdot, mach2
+WindPlane parseWindPlane(const std::string& s);      // pitch, yaw
+std::string toString(WindKind k);
+std::string toString(WindTrigger t);
+std::string toString(WindPlane p);
+
+// How a case places and projects its profile: every [wind] choice but the data itself.
+struct WindPlacement {
+  WindTrigger trigger = WindTrigger::MaxQAlpha;
+  double h_ref = std::numeric_limits<double>::quiet_NaN();  // m; finite: overrides the trigger
+  WindPlane plane = WindPlane::Pitch;
+  double azimuth_deg = std::numeric_limits<double>::quiet_NaN();  // flight azimuth, measured profiles
+  double sign = 1.0;
+};
+
+// A wind case with its data read (io/wind_io.hpp readWindSpec parses the files into it).
+struct WindSpec : WindPlacement {
+  WindKind kind = WindKind::None;
+  std::string source;        // the data file, for the description and messages
+  WindProfile measured;      // Measured: the profile as read
+  SyntheticSpec synthetic;   // Synthetic, ReversedShear: the data file's construction inputs ...
+  std::string envelope;      // ... with this envelope
+  bool placeholder = false;  // the data file's flag: its numbers are not criteria data
+};
+
+// The profile of a case. traj may be null when no trigger is needed (kind none/measured, or h_ref given).
+struct WindSetup {
+  WindProfile profile;
+  double t_ref = std::numeric_limits<double>::quiet_NaN();  // trigger time (s), synthetic kinds
+  double h_ref = std::numeric_limits<double>::quiet_NaN();  // reference altitude (m)
+  bool placeholder = false;                                 // the data file's placeholder flag
+  std::string description;                                  // one line for listings and CSV headers
+};
+// Throws std::invalid_argument (a trigger without a trajectory; the construction's checks, prefixed
+// with the data file's name).
+WindSetup buildWindSetup(const WindSpec& s, const ReferenceTrajectory* traj);
+WindExcitation makeWindExcitation(const WindSpec& spec, const WindSetup& s, const ReferenceTrajectory& traj);
+
 }  // namespace lvsim

@@ -44,6 +44,10 @@ struct SimCase {
   double state_bound = kDefaultStateBound;  // |state| beyond this (SI) ends the run failed (model/divergence.hpp)
 };
 
+// The gimbal-stop rule is one choice read by two layers, the model's equations (stop.rule) and
+// RKG's step-boundary handling (rkg.rule): set here, so the two copies cannot disagree.
+inline void setStopRule(SimCase& c, StopRule rule) { c.stop.rule = c.rkg.rule = rule; }
+
 // The integrator's name as the factory knows it and the run file records it: "cvode-bdf",
 // "cvode-adams", "arkode:TABLE" or "rkg".
 std::string integratorName(const SimCase& c);

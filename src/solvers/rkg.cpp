@@ -39,23 +39,6 @@ std::string num(double v) { return formatNumber(v, 17); }
 
 }  // namespace
 
-StopRule parseStopRule(const std::string& name) {
-  if (name == "held") return StopRule::held;
-  if (name == "located") return StopRule::located;
-  if (name == "clamp1967" || name == "1967-clamp") return StopRule::clamp1967;
-  throw std::invalid_argument("unknown RKG stop rule '" + name +
-                              "' (expected held, located or clamp1967)");
-}
-
-std::string toString(StopRule rule) {
-  switch (rule) {
-    case StopRule::held: return "held";
-    case StopRule::located: return "located";
-    case StopRule::clamp1967: return "clamp1967";
-  }
-  return "?";
-}
-
 std::string toString(RkgForm form) { return form == RkgForm::gill ? "gill" : "butcher"; }
 
 RkgStepper::RkgStepper(int n, RkgForm form) : form_(form) {

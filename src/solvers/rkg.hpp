@@ -7,6 +7,7 @@
 #include <string>
 
 #include "model/hybrid_system.hpp"
+#include "model/stop_rule.hpp"  // the rule at step boundaries: held, located or clamp1967
 #include "solvers/hybrid_driver.hpp"
 #include "solvers/hybrid_events.hpp"
 #include "solvers/solver_stats.hpp"
@@ -17,14 +18,6 @@ namespace lvsim {
 // butcher: the same method as a plain Butcher tableau (comparison only).
 enum class RkgForm { gill, butcher };
 
-// held: witnesses tested at step ends, the event handled at the step end (O(dt) event error).
-// located: the crossing located inside the step by re-integration, the step shortened onto it.
-// clamp1967: as held, plus the model's postStep() hook (its literal clamp) after every step.
-enum class StopRule { held, located, clamp1967 };
-
-// "held" | "located" | "clamp1967" (also "1967-clamp"); throws std::invalid_argument otherwise.
-StopRule parseStopRule(const std::string& name);
-std::string toString(StopRule rule);
 std::string toString(RkgForm form);
 
 // y' = f(t, y) on raw arrays (HybridOde::rhs's signature).

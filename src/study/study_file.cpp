@@ -29,7 +29,7 @@ const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", Jaco
 const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
 const Names<bool> kOnOff{{"off", false}, {"on", true}};
 const Names<RkgCoefficients> kCoef{{"exact", RkgCoefficients::Exact}, {"tables", RkgCoefficients::Tables}};
-const Names<StopRule> kRule{{"held", StopRule::held}, {"located", StopRule::located}, {"1967-clamp", StopRule::clamp1967}};
+const Names<StopRule>& kRule = stopRuleNames();
 
 template <class E>
 E named(const TomlSection& s, const std::string& key, const std::string& v, const Names<E>& names) {

@@ -80,8 +80,7 @@ RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector
   c.solver = m.solver;
   if (m.solver == SolverKind::Rkg) {
     c.rkg.dt = m.dt;
-    c.rkg.rule = m.rule;
-    c.stop.rule = m.rule == StopRule::clamp1967 ? StopEquations::Clamp1967 : StopEquations::Event;
+    setStopRule(c, m.rule);
     c.rkg_coefficients = m.coefficients;
     return c;
   }
