@@ -13,6 +13,7 @@
 #include "io/errors.hpp"
 #include "io/toml_section.hpp"
 #include "io/vehicle_toml.hpp"
+#include "sim/case_fields.hpp"
 
 namespace lvsim {
 
@@ -22,24 +23,13 @@ namespace fs = std::filesystem;
 
 // ---------------- named choices (one table for parsing and for printing) ----------------
 
-template <class E>
-using Names = std::vector<std::pair<const char*, E>>;
-
+// The enums of the model read here; the integrators' and the stop's are with their field lists
+// (sim/case_fields.hpp).
 const Names<Variant> kVariant{{"resolved", Variant::Resolved}, {"1967-literal", Variant::Literal1967}};
 const Names<Interp> kInterp{{"linear", Interp::Linear}, {"cubic", Interp::Cubic}};
 const Names<NotchOption> kNotch{{"A", NotchOption::A}, {"B", NotchOption::B}, {"C", NotchOption::C}};
-const Names<ImpactLaw> kImpact{{"seed", ImpactLaw::Seed}, {"momentum", ImpactLaw::Momentum}};
 // [stop] rule restates the one stop rule (solver.rule) from the model's side: clamp or events.
 const Names<bool> kStopClamp{{"event", false}, {"1967-clamp", true}};
-const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"arkode", SolverKind::Arkode}, {"rkg", SolverKind::Rkg}};
-const Names<CvodeMethod> kMethod{{"bdf", CvodeMethod::bdf}, {"adams", CvodeMethod::adams}};
-const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
-const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", JacobianKind::dq}};
-const Names<BreakpointPolicy> kBreak{
-    {"ignore", BreakpointPolicy::ignore}, {"stop", BreakpointPolicy::stop}, {"reinit", BreakpointPolicy::reinit}};
-const Names<StopRule>& kRule = stopRuleNames();
-const Names<RkgForm> kForm{{"gill", RkgForm::gill}, {"butcher", RkgForm::butcher}};
-const Names<RkgCoefficients> kCoef{{"exact", RkgCoefficients::Exact}, {"tables", RkgCoefficients::Tables}};
 const Names<AccelMethod> kAccel{
     {"lu", AccelMethod::LU}, {"cascade-exact", AccelMethod::CascadeExact}, {"cascade-tables", AccelMethod::CascadeTables}};
 
@@ -55,14 +45,9 @@ E pick(const TomlSection& s, const std::string& key, const Names<E>& names, E fa
   s.fail(key, "unknown value '" + v + "' (" + list + ")");
 }
 
-template <class E>
-std::string nameOf(const Names<E>& names, E e) {
-  for (const auto& [n, v] : names)
-    if (v == e) return n;
-  return "?";
-}
-
 std::string text(double v);  // shortest round-trip text (attributes section)
+std::string text(bool b);
+std::string text(const std::vector<double>& v);
 
 // ---------------- small readers ----------------
 
@@ -78,17 +63,6 @@ double positiveOr(const TomlSection& s, const std::string& key, double fallback)
   const double v = numberOr(s, key, fallback);
   if (s.has(key) && !(v > 0)) s.fail(key, "must be > 0");
   return v;
-}
-
-double nonNegativeOr(const TomlSection& s, const std::string& key, double fallback) {
-  const double v = numberOr(s, key, fallback);
-  if (v < 0) s.fail(key, "must be >= 0");
-  return v;
-}
-
-long integerAtLeast(const TomlSection& s, const std::string& key, long fallback, long lowest) {
-  if (!s.has(key)) return fallback;
-  return s.integer(key, lowest, std::numeric_limits<int>::max());
 }
 
 // The file named by `key` must be a regular file. The non-throwing query: a name the system
@@ -112,6 +86,91 @@ TomlSection optionalSection(const TomlSection& s, const std::string& key) {
   static const toml::table empty;
   return s.has(key) ? s.section(key) : TomlSection(empty, s.file(), s.keyPath(key));
 }
+
+// ---------------- the field lists' visitors (sim/case_fields.hpp) ----------------
+
+Kind kindOfUnit(const char* unit) {  // the units a field list reads as {value, units}
+  const std::string u = unit;
+  if (u == "rad") return Kind::Angle;
+  if (u == "rad/s") return Kind::Frequency;
+  throw std::logic_error(std::string("case field list: no quantity kind for unit '") + unit + "'");
+}
+
+// Reads the listed fields of one section; an absent key keeps the struct's default. Each key read
+// is marked, so the section's finish() rejects every key no list names.
+class FieldReader {
+ public:
+  explicit FieldReader(const TomlSection& s) : s_(s) {}
+  void number(const Field& f, double& x, Range r) const {
+    if (f.required || s_.has(f.key)) x = s_.number(f.key);
+    if (r == Range::positive && (f.required || s_.has(f.key)) && !(x > 0)) s_.fail(f.key, "must be > 0");
+    if (r == Range::nonNegative && x < 0) s_.fail(f.key, "must be >= 0");
+  }
+  void quantity(const Field& f, double& x) const {
+    if (s_.has(f.key)) x = s_.quantity(f.key, kindOfUnit(f.unit));
+  }
+  template <class I>
+  void integer(const Field& f, I& x, long lowest) const {
+    if (s_.has(f.key)) x = static_cast<I>(s_.integer(f.key, lowest, std::numeric_limits<int>::max()));
+  }
+  void flag(const Field& f, bool& x) const { x = flagOr(s_, f.key, x); }
+  template <class E>
+  void choice(const Field& f, E& x, const Names<E>& names) const { x = pick(s_, f.key, names, x); }
+  void text(const Field& f, std::string& x) const {
+    if (s_.has(f.key)) x = s_.string(f.key);
+  }
+  void tolerance(const Field& f, double& x, std::vector<double>& per_state) const {
+    if (!s_.isArray(f.key)) return number(f, x, Range::positive);
+    per_state = s_.numbers(f.key);
+    if (per_state.empty()) s_.fail(f.key, "empty array");
+    for (double a : per_state)
+      if (!(a > 0)) s_.fail(f.key, "every entry must be > 0");
+  }
+
+ private:
+  const TomlSection& s_;
+};
+
+// Writes the listed fields as /config attributes "PREFIX.key" -> text.
+class AttributeWriter {
+ public:
+  AttributeWriter(std::map<std::string, std::string>& a, std::string prefix) : a_(a), prefix_(std::move(prefix)) {}
+  void number(const Field& f, double x, Range) { put(f, lvsim::text(x)); }
+  void quantity(const Field& f, double x) { put(f, lvsim::text(x)); }
+  template <class I>
+  void integer(const Field& f, I x, long) { put(f, std::to_string(x)); }
+  void flag(const Field& f, bool x) { put(f, lvsim::text(x)); }
+  template <class E>
+  void choice(const Field& f, E x, const Names<E>& names) { put(f, nameOf(names, x)); }
+  void text(const Field& f, const std::string& x) { put(f, x); }
+  void tolerance(const Field& f, double x, const std::vector<double>& per_state) {
+    put(f, per_state.empty() ? lvsim::text(x) : lvsim::text(per_state));
+  }
+
+ private:
+  void put(const Field& f, std::string v) { a_[prefix_ + f.key] = std::move(v); }
+  std::map<std::string, std::string>& a_;
+  std::string prefix_;
+};
+
+// The keys a field list names.
+struct KeyCollector {
+  std::set<std::string> keys;
+  template <class... Rest>
+  void number(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void quantity(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void integer(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void flag(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void choice(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void text(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void tolerance(const Field& f, Rest&&...) { keys.insert(f.key); }
+};
 
 // ---------------- [control] ----------------
 
@@ -245,11 +304,9 @@ ControlConfig readControl(const TomlSection& s) {
 
 StopConfig readStop(const TomlSection& s, const RunCase& rc) {
   StopConfig c = rc.stop;  // the rule, set with the solver's (setStopRule)
-  c.enabled = flagOr(s, "enabled", true);
-  if (s.has("beta_max")) c.beta_max = s.quantity("beta_max", Kind::Angle);
+  const FieldReader r(s);
+  visitStopFields(r, c);
   if (!(c.beta_max > 0 && c.beta_max < M_PI / 2)) s.fail("beta_max", "must lie in (0, 90) deg");
-  c.impact = pick(s, "impact", kImpact, ImpactLaw::Seed);
-  c.release_eps = nonNegativeOr(s, "release_eps", 0.0);
   const bool clampRun = rc.solver == SolverKind::Rkg && c.rule == StopRule::clamp1967;
   const bool clamp = pick(s, "rule", kStopClamp, clampRun);
   if (clamp && !clampRun)
@@ -310,95 +367,84 @@ AeroConfig readAero(const TomlSection& s, RunCase& rc) {
 
 // ---------------- [solver], [output] ----------------
 
-// Which integrators read which [solver] keys (a key of another integrator is an error).
-struct SolverKeys {
-  const char* owner;    // for the file's message: "is OWNER, but ..."
-  const char* readers;  // for an override's: "applies to READERS only, but ..."
-  std::set<SolverKind> kinds;
-  std::set<std::string> keys;
+// The integrators by their field lists: who reads a [solver] key, for the messages when another
+// integrator is chosen.
+struct Reader {
+  SolverKind kind;
+  const char* name;
+  const char* article;
 };
-const SolverKeys kSolverKeys[] = {
-    {"a CVODE option", "CVODE", {SolverKind::Cvode}, {"method", "max_order", "stald", "linear_solver", "jacobian"}},
-    {"a CVODE option (and an ARKODE one)", "CVODE and ARKODE", {SolverKind::Cvode, SolverKind::Arkode},
-     {"rtol", "atol", "h0", "hmin", "hmax", "max_steps", "breakpoints"}},
-    {"an ARKODE option", "ARKODE", {SolverKind::Arkode}, {"table", "fixed_step"}},
-    {"an RKG option", "RKG", {SolverKind::Rkg}, {"dt", "rule", "form", "coefficients"}}};
+const Reader kReaders[] = {{SolverKind::Cvode, "CVODE", "a"}, {SolverKind::Arkode, "ARKODE", "an"}, {SolverKind::Rkg, "RKG", "an"}};
 
-// The group of kSolverKeys that owns `key` (nullptr: every integrator reads it).
-const SolverKeys* solverKeyGroup(const std::string& key) {
-  for (const SolverKeys& group : kSolverKeys)
-    if (group.keys.count(key)) return &group;
-  return nullptr;
+const std::set<std::string>& integratorKeys(SolverKind kind) {
+  static const std::map<SolverKind, std::set<std::string>> keys = [] {
+    std::map<SolverKind, std::set<std::string>> m;
+    for (const Reader& r : kReaders) {
+      KeyCollector k;
+      SimCase c;
+      visitIntegratorFields(k, c, r.kind);
+      m[r.kind] = k.keys;
+    }
+    return m;
+  }();
+  return keys.at(kind);
 }
 
-// The keys CVODE and ARKODE share (tolerances, step bounds, work limit, breakpoint policy).
+std::vector<const Reader*> readersOf(const std::string& key) {
+  std::vector<const Reader*> v;
+  for (const Reader& r : kReaders)
+    if (integratorKeys(r.kind).count(key)) v.push_back(&r);
+  return v;
+}
+
+// "a CVODE option (and an ARKODE one)"
+std::string ownerText(const std::vector<const Reader*>& readers) {
+  std::string s = std::string(readers[0]->article) + " " + readers[0]->name + " option";
+  for (std::size_t i = 1; i < readers.size(); ++i) s += std::string(" (and ") + readers[i]->article + " " + readers[i]->name + " one)";
+  return s;
+}
+
+// A key of another integrator is an error, not silently unused.
+void rejectForeignKeys(const TomlSection& s, SolverKind kind) {
+  for (const Reader& other : kReaders)
+    for (const std::string& k : integratorKeys(other.kind))
+      if (s.has(k) && !integratorKeys(kind).count(k))
+        s.fail(k, "is " + ownerText(readersOf(k)) + ", but solver.kind = \"" + nameOf(solverKindNames(), kind) + "\"");
+}
+
+// The rules between the keys of one integrator (the field list checks each key alone).
 template <class Options>
-void readAdaptive(const TomlSection& s, Options& o) {
-  o.rtol = positiveOr(s, "rtol", o.rtol);
-  if (s.isArray("atol")) {
-    o.atol_vec = s.numbers("atol");
-    if (o.atol_vec.empty()) s.fail("atol", "empty array");
-    for (double a : o.atol_vec)
-      if (!(a > 0)) s.fail("atol", "every entry must be > 0");
-  } else {
-    o.atol = positiveOr(s, "atol", o.atol);
-  }
-  o.h0 = nonNegativeOr(s, "h0", 0.0);
-  o.hmin = nonNegativeOr(s, "hmin", 0.0);
-  o.hmax = nonNegativeOr(s, "hmax", 0.0);
+void checkStepBounds(const TomlSection& s, const Options& o) {
   if (o.hmax > 0 && o.hmin > o.hmax) s.fail("hmin", "exceeds hmax");
-  o.max_steps = integerAtLeast(s, "max_steps", o.max_steps, 1);
-  o.breakpoints = pick(s, "breakpoints", kBreak, o.breakpoints);
 }
 
-CvodeOptions readCvode(const TomlSection& s) {
-  CvodeOptions o;
-  o.method = pick(s, "method", kMethod, o.method);
-  readAdaptive(s, o);
+void checkCvode(const TomlSection& s, const CvodeOptions& o) {
+  checkStepBounds(s, o);
   const long qmax = o.method == CvodeMethod::bdf ? 5 : 12;
-  o.max_order = static_cast<int>(integerAtLeast(s, "max_order", 0, 0));
   if (o.max_order > qmax) s.fail("max_order", "must be 0 (default) or 1.." + std::to_string(qmax) + " for this method");
-  o.stald = flagOr(s, "stald", false);
   if (o.stald && o.method != CvodeMethod::bdf) s.fail("stald", "stability-limit detection applies to BDF only");
-  o.linear_solver = pick(s, "linear_solver", kLinSol, o.linear_solver);
-  o.jacobian = pick(s, "jacobian", kJac, o.jacobian);
   if (o.linear_solver == LinearSolverKind::klu && o.jacobian != JacobianKind::analytic)
     s.fail("linear_solver", "klu needs jacobian = \"analytic\" (CVODE has no sparse difference-quotient Jacobian)");
-  return o;
 }
 
-ArkodeOptions readArkode(const TomlSection& s) {
-  ArkodeOptions o;
-  if (s.has("table")) o.table = s.string("table");
+void checkArkode(const TomlSection& s, const ArkodeOptions& o) {
   const ArkodeTable* t = findArkodeTable(o.table);
   if (!t) s.fail("table", "unknown ARKODE table '" + o.table + "' (" + arkodeTableList() + ")");
-  readAdaptive(s, o);
-  o.fixed_step = nonNegativeOr(s, "fixed_step", 0.0);
+  checkStepBounds(s, o);
   if (o.fixed_step == 0 && t->embedded_order == 0)
     s.fail("table", o.table + " has no embedded error estimate: it needs fixed_step > 0");
-  return o;
 }
 
 void readSolver(const TomlSection& s, RunCase& rc) {
-  rc.solver = pick(s, "kind", kSolver, SolverKind::Cvode);
-  for (const SolverKeys& group : kSolverKeys)
-    if (!group.kinds.count(rc.solver))
-      for (const std::string& k : group.keys)
-        if (s.has(k))
-          s.fail(k, std::string("is ") + group.owner + ", but solver.kind = \"" + nameOf(kSolver, rc.solver) + "\"");
-  if (rc.solver == SolverKind::Cvode) rc.cvode = readCvode(s);
-  if (rc.solver == SolverKind::Arkode) rc.arkode = readArkode(s);
-  if (rc.solver == SolverKind::Rkg) {
-    rc.rkg.dt = s.number("dt");
-    if (!(rc.rkg.dt > 0)) s.fail("dt", "must be > 0");
-    setStopRule(rc, pick(s, "rule", kRule, StopRule::held));
-    rc.rkg.form = pick(s, "form", kForm, RkgForm::gill);
-    rc.rkg_coefficients = pick(s, "coefficients", kCoef, RkgCoefficients::Exact);
-  }
+  rc.solver = pick(s, "kind", solverKindNames(), SolverKind::Cvode);
+  rejectForeignKeys(s, rc.solver);
+  const FieldReader r(s);
+  visitIntegratorFields(r, rc, rc.solver);
+  if (rc.solver == SolverKind::Cvode) checkCvode(s, rc.cvode);
+  if (rc.solver == SolverKind::Arkode) checkArkode(s, rc.arkode);
+  if (rc.solver == SolverKind::Rkg) setStopRule(rc, rc.rkg.rule);
   rc.options.accel = accelMethodOf(rc);
-  rc.state_bound = positiveOr(s, "state_bound", kDefaultStateBound);
-  rc.options.coefficient_breaks = flagOr(s, "coefficient_breaks", true);
-  rc.options.wind_breaks = flagOr(s, "wind_breaks", true);
+  visitSolverCommonFields(r, rc);
   s.finish();
 }
 
@@ -406,13 +452,8 @@ void readOutput(const TomlSection& s, RunCase& rc) {
   DriverOptions& d = rc.driver;
   d.t0 = rc.t0;
   d.t_final = rc.t_final;
-  d.dt_out = nonNegativeOr(s, "dt_out", 0.0);
-  d.sample_steps = flagOr(s, "sample_steps", false);
-  d.chatter_max_events = static_cast<int>(integerAtLeast(s, "chatter_max_events", d.chatter_max_events, 1));
-  d.chatter_window = positiveOr(s, "chatter_window", d.chatter_window);
-  d.max_switches_per_instant =
-      static_cast<int>(integerAtLeast(s, "max_switches_per_instant", d.max_switches_per_instant, 1));
-  rc.eigen_dt = nonNegativeOr(s, "eigen_dt", 0.0);
+  const FieldReader fields(s);
+  visitOutputFields(fields, rc);
   if (rc.solver == SolverKind::Rkg) {
     RkgOptions& r = rc.rkg;
     r.t_end = rc.t_final;
@@ -478,17 +519,6 @@ void controlAttributes(const ControlConfig& c, std::map<std::string, std::string
   a["control.gains.a2_equals_a0"] = text(p.a2_equals_a0);
 }
 
-template <class Options>
-void adaptiveAttributes(const Options& o, std::map<std::string, std::string>& a) {
-  a["solver.rtol"] = text(o.rtol);
-  a["solver.atol"] = o.atol_vec.empty() ? text(o.atol) : text(o.atol_vec);
-  a["solver.h0"] = text(o.h0);
-  a["solver.hmin"] = text(o.hmin);
-  a["solver.hmax"] = text(o.hmax);
-  a["solver.max_steps"] = std::to_string(o.max_steps);
-  a["solver.breakpoints"] = nameOf(kBreak, o.breakpoints);
-}
-
 }  // namespace
 
 RunCase readRunCase(const std::string& file) {
@@ -517,10 +547,11 @@ RunCase readRunCase(const std::string& file) {
 }
 
 void requireSolverKey(const RunCase& c, const std::string& key, const std::string& option) {
-  const SolverKeys* group = solverKeyGroup(key);
-  if (group && !group->kinds.count(c.solver))
-    throw InputError("", option, 0, std::string("applies to ") + group->readers + " only, but the integrator is " +
-                                        integratorName(c));
+  const std::vector<const Reader*> readers = readersOf(key);
+  if (readers.empty() || integratorKeys(c.solver).count(key)) return;
+  std::string names;
+  for (const Reader* r : readers) names += (names.empty() ? "" : " and ") + std::string(r->name);
+  throw InputError("", option, 0, "applies to " + names + " only, but the integrator is " + integratorName(c));
 }
 
 AccelMethod accelMethodOf(const RunCase& c) {
@@ -555,10 +586,8 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   a["t0"] = text(c.t0);
   a["t_final"] = text(c.t_final);
   controlAttributes(c.control, a);
-  a["stop.enabled"] = text(c.stop.enabled);
-  a["stop.beta_max"] = text(c.stop.beta_max);
-  a["stop.impact"] = nameOf(kImpact, c.stop.impact);
-  a["stop.release_eps"] = text(c.stop.release_eps);
+  AttributeWriter stop(a, "stop."), solver(a, "solver."), output(a, "output.");
+  visitStopFields(stop, c.stop);
   a["stop.rule"] = nameOf(kStopClamp, c.stop.rule == StopRule::clamp1967);
   a["aero.nonlinear"] = text(c.aero.nonlinear);
   a["aero.table"] = c.aero_table;
@@ -574,37 +603,13 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   a["wind.azimuth_deg"] = text(c.wind.azimuth_deg);
   a["wind.sign"] = text(c.wind.sign);
   for (const auto& [name, v] : c.initial.values) a["initial." + name] = text(v);
-  a["solver.kind"] = nameOf(kSolver, c.solver);
+  a["solver.kind"] = nameOf(solverKindNames(), c.solver);
   a["solver.accel"] = nameOf(kAccel, c.options.accel);
-  a["solver.coefficient_breaks"] = text(c.options.coefficient_breaks);
-  a["solver.wind_breaks"] = text(c.options.wind_breaks);
-  a["solver.state_bound"] = text(c.state_bound);
   a["solver.integrator"] = integratorName(c);
-  if (c.solver == SolverKind::Cvode) {
-    const CvodeOptions& o = c.cvode;
-    a["solver.method"] = nameOf(kMethod, o.method);
-    adaptiveAttributes(o, a);
-    a["solver.max_order"] = std::to_string(o.max_order);
-    a["solver.stald"] = text(o.stald);
-    a["solver.linear_solver"] = nameOf(kLinSol, o.linear_solver);
-    a["solver.jacobian"] = nameOf(kJac, o.jacobian);
-  } else if (c.solver == SolverKind::Arkode) {
-    a["solver.table"] = c.arkode.table;
-    adaptiveAttributes(c.arkode, a);
-    a["solver.fixed_step"] = text(c.arkode.fixed_step);
-  } else {
-    a["solver.dt"] = text(c.rkg.dt);
-    a["solver.rule"] = nameOf(kRule, c.rkg.rule);
-    a["solver.form"] = nameOf(kForm, c.rkg.form);
-    a["solver.coefficients"] = nameOf(kCoef, c.rkg_coefficients);
-    a["solver.output_dt"] = text(c.rkg.output_dt);
-  }
-  a["output.dt_out"] = text(c.driver.dt_out);
-  a["output.sample_steps"] = text(c.driver.sample_steps);
-  a["output.chatter_max_events"] = std::to_string(c.driver.chatter_max_events);
-  a["output.chatter_window"] = text(c.driver.chatter_window);
-  a["output.max_switches_per_instant"] = std::to_string(c.driver.max_switches_per_instant);
-  a["output.eigen_dt"] = text(c.eigen_dt);
+  visitSolverCommonFields(solver, c);
+  visitIntegratorFields(solver, c, c.solver);
+  if (c.solver == SolverKind::Rkg) a["solver.output_dt"] = text(c.rkg.output_dt);  // derived from dt_out
+  visitOutputFields(output, c);
   return a;
 }
 

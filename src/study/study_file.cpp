@@ -10,6 +10,7 @@
 #include "io/h5file.hpp"
 #include "io/toml_section.hpp"
 #include "model/format.hpp"
+#include "sim/case_fields.hpp"
 
 namespace lvsim {
 
@@ -20,15 +21,16 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---------------- reading ----------------
 
-template <class E>
-using Names = std::vector<std::pair<const char*, E>>;
+// The integrator and stop names of the case file (sim/case_fields.hpp), and the study's own. The
+// study lists only the integrators a study runs, and its method order fixes study.h5's method codes
+// (0 adams, 1 bdf).
 const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"rkg", SolverKind::Rkg}};
 const Names<CvodeMethod> kMethod{{"adams", CvodeMethod::adams}, {"bdf", CvodeMethod::bdf}};
 const Names<AtolPolicy> kAtol{{"scalar", AtolPolicy::scalar}, {"scaled", AtolPolicy::scaled}};
-const Names<JacobianKind> kJac{{"analytic", JacobianKind::analytic}, {"dq", JacobianKind::dq}};
-const Names<LinearSolverKind> kLinSol{{"dense", LinearSolverKind::dense}, {"klu", LinearSolverKind::klu}};
+const Names<JacobianKind>& kJac = jacobianNames();
+const Names<LinearSolverKind>& kLinSol = linearSolverNames();
 const Names<bool> kOnOff{{"off", false}, {"on", true}};
-const Names<RkgCoefficients> kCoef{{"exact", RkgCoefficients::Exact}, {"tables", RkgCoefficients::Tables}};
+const Names<RkgCoefficients>& kCoef = rkgCoefficientNames();
 const Names<StopRule>& kRule = stopRuleNames();
 
 template <class E>
