@@ -4,10 +4,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "io/errors.hpp"
 #include "io/run_case.hpp"
+#include "sim/case_fields.hpp"
 
 namespace fs = std::filesystem;
 using namespace lvsim;
@@ -228,4 +230,33 @@ TEST(RunCase, BadCaseCorpus) {
     EXPECT_EQ(msg.find('\n'), std::string::npos) << "not one line";
   }
   EXPECT_GE(n, 15);
+}
+
+// docs/case-format.md documents every key of the field lists (sim/case_fields.hpp) in its section:
+// a key added to a list and not to the docs fails here.
+TEST(RunCase, DocsNameEveryFieldListKey) {
+  std::ifstream in(kSrc + "/docs/case-format.md");
+  std::map<std::string, std::string> section;  // "## ..." heading -> its text
+  std::string line, heading;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) heading = line;
+    section[heading] += line + "\n";
+  }
+  auto text = [&](const std::string& table) {
+    for (const auto& [h, t] : section)
+      if (h.find("`[" + table + "]`") != std::string::npos) return t;
+    ADD_FAILURE() << "no section [" << table << "]";
+    return std::string();
+  };
+  SimCase c;
+  KeyCollector solver, stop, output;
+  for (SolverKind k : {SolverKind::Cvode, SolverKind::Arkode, SolverKind::Rkg}) visitIntegratorFields(solver, c, k);
+  visitSolverCommonFields(solver, c);
+  visitStopFields(stop, c.stop);
+  visitOutputFields(output, c);
+  for (const auto& [table, keys] : {std::pair{"solver", solver.keys}, {"stop", stop.keys}, {"output", output.keys}}) {
+    const std::string t = text(table);
+    EXPECT_GE(keys.size(), 4u) << table;
+    for (const std::string& k : keys) EXPECT_NE(t.find("`" + k + "`"), std::string::npos) << table << "." << k;
+  }
 }

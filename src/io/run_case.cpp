@@ -153,25 +153,6 @@ class AttributeWriter {
   std::string prefix_;
 };
 
-// The keys a field list names.
-struct KeyCollector {
-  std::set<std::string> keys;
-  template <class... Rest>
-  void number(const Field& f, Rest&&...) { keys.insert(f.key); }
-  template <class... Rest>
-  void quantity(const Field& f, Rest&&...) { keys.insert(f.key); }
-  template <class... Rest>
-  void integer(const Field& f, Rest&&...) { keys.insert(f.key); }
-  template <class... Rest>
-  void flag(const Field& f, Rest&&...) { keys.insert(f.key); }
-  template <class... Rest>
-  void choice(const Field& f, Rest&&...) { keys.insert(f.key); }
-  template <class... Rest>
-  void text(const Field& f, Rest&&...) { keys.insert(f.key); }
-  template <class... Rest>
-  void tolerance(const Field& f, Rest&&...) { keys.insert(f.key); }
-};
-
 // ---------------- [control] ----------------
 
 struct FilterKey {

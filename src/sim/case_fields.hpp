@@ -7,6 +7,7 @@
 // overrides), the /config attributes of every output file, and the key tables of
 // docs/case-format.md. Rules that relate several fields (hmin <= hmax, klu needs an analytic
 // Jacobian, ...) stay with the reader. The enum name tables are here once, for every reader.
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -157,6 +158,25 @@ void visitOutputFields(V& v, Case& c) {
   v.number({"eigen_dt", "s", "> 0: Jacobian eigenvalues every eigen_dt in /diagnostics"}, c.eigen_dt,
            Range::nonNegative);
 }
+
+// The keys a field list names (the owner of each [solver] key; the docs check).
+struct KeyCollector {
+  std::set<std::string> keys;
+  template <class... Rest>
+  void number(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void quantity(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void integer(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void flag(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void choice(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void text(const Field& f, Rest&&...) { keys.insert(f.key); }
+  template <class... Rest>
+  void tolerance(const Field& f, Rest&&...) { keys.insert(f.key); }
+};
 
 // The [solver] keys the integrator `kind` reads of its own.
 template <class V, class Case>
