@@ -242,21 +242,24 @@ TEST(RunCase, DocsNameEveryFieldListKey) {
     if (line.rfind("## ", 0) == 0) heading = line;
     section[heading] += line + "\n";
   }
-  auto text = [&](const std::string& table) {
+  auto text = [&](const std::string& title) {
     for (const auto& [h, t] : section)
-      if (h.find("`[" + table + "]`") != std::string::npos) return t;
-    ADD_FAILURE() << "no section [" << table << "]";
+      if (h.find(title) != std::string::npos) return t;
+    ADD_FAILURE() << "no section " << title;
     return std::string();
   };
   SimCase c;
-  KeyCollector solver, stop, output;
+  KeyCollector top, solver, stop, aero, output;
+  visitTopFields(top, c);
   for (SolverKind k : {SolverKind::Cvode, SolverKind::Arkode, SolverKind::Rkg}) visitIntegratorFields(solver, c, k);
   visitSolverCommonFields(solver, c);
   visitStopFields(stop, c.stop);
+  visitAeroFields(aero, c.aero);
   visitOutputFields(output, c);
-  for (const auto& [table, keys] : {std::pair{"solver", solver.keys}, {"stop", stop.keys}, {"output", output.keys}}) {
+  for (const auto& [table, keys] : {std::pair{"Top level", top.keys}, {"`[solver]`", solver.keys},
+                                    {"`[stop]`", stop.keys}, {"`[aero]`", aero.keys}, {"`[output]`", output.keys}}) {
     const std::string t = text(table);
-    EXPECT_GE(keys.size(), 4u) << table;
+    EXPECT_GE(keys.size(), 2u) << table;
     for (const std::string& k : keys) EXPECT_NE(t.find("`" + k + "`"), std::string::npos) << table << "." << k;
   }
 }

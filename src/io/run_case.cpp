@@ -25,8 +25,6 @@ namespace fs = std::filesystem;
 
 // The enums of the model read here; the integrators' and the stop's are with their field lists
 // (sim/case_fields.hpp).
-const Names<Variant> kVariant{{"resolved", Variant::Resolved}, {"1967-literal", Variant::Literal1967}};
-const Names<Interp> kInterp{{"linear", Interp::Linear}, {"cubic", Interp::Cubic}};
 const Names<NotchOption> kNotch{{"A", NotchOption::A}, {"B", NotchOption::B}, {"C", NotchOption::C}};
 // [stop] rule restates the one stop rule (solver.rule) from the model's side: clamp or events.
 const Names<bool> kStopClamp{{"event", false}, {"1967-clamp", true}};
@@ -57,12 +55,6 @@ bool flagOr(const TomlSection& s, const std::string& key, bool fallback) {
 
 double numberOr(const TomlSection& s, const std::string& key, double fallback) {
   return s.has(key) ? s.number(key) : fallback;
-}
-
-double positiveOr(const TomlSection& s, const std::string& key, double fallback) {
-  const double v = numberOr(s, key, fallback);
-  if (s.has(key) && !(v > 0)) s.fail(key, "must be > 0");
-  return v;
 }
 
 // The file named by `key` must be a regular file. The non-throwing query: a name the system
@@ -326,7 +318,8 @@ AeroTable2D readAeroCsv(const std::string& csv) {  // readCsvColumn: checked num
 
 AeroConfig readAero(const TomlSection& s, RunCase& rc) {
   AeroConfig c;
-  c.nonlinear = flagOr(s, "nonlinear", false);
+  const FieldReader r(s);
+  visitAeroFields(r, c);
   if (s.has("table")) {
     rc.aero_table = existingFile(s, "table");
     try {
@@ -337,11 +330,8 @@ AeroConfig readAero(const TomlSection& s, RunCase& rc) {
   } else if (c.nonlinear) {
     s.fail("table", "missing key (nonlinear = true needs the C_N/x_cp table)");
   }
-  if (s.has("alpha_up")) c.alpha_up = s.quantity("alpha_up", Kind::Angle);
-  if (s.has("alpha_down")) c.alpha_down = s.quantity("alpha_down", Kind::Angle);
   if (!(c.alpha_down > 0 && c.alpha_down < c.alpha_up))
     s.fail(s.has("alpha_down") ? "alpha_down" : "alpha_up", "need 0 < alpha_down < alpha_up (hysteresis)");
-  c.v_floor = positiveOr(s, "v_floor", c.v_floor);
   s.finish();
   return c;
 }
@@ -508,8 +498,8 @@ RunCase readRunCase(const std::string& file) {
   RunCase rc;
   rc.file = file;
   rc.vehicle = existingFile(root, "vehicle");
-  rc.variant = pick(root, "variant", kVariant, Variant::Resolved);
-  rc.interp = pick(root, "interp", kInterp, Interp::Linear);
+  const FieldReader top(root);
+  visitTopFields(top, rc);
   readTimes(root, rc);
   readSolver(optionalSection(root, "solver"), rc);  // first: [stop] and [output] depend on it
   rc.control = readControl(root.section("control"));
@@ -562,19 +552,17 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   std::map<std::string, std::string> a;
   a["case.file"] = c.file;
   a["vehicle"] = c.vehicle;
-  a["variant"] = nameOf(kVariant, c.variant);
-  a["interp"] = nameOf(kInterp, c.interp);
+  AttributeWriter top(a, "");
+  visitTopFields(top, c);
   a["t0"] = text(c.t0);
   a["t_final"] = text(c.t_final);
   controlAttributes(c.control, a);
   AttributeWriter stop(a, "stop."), solver(a, "solver."), output(a, "output.");
   visitStopFields(stop, c.stop);
   a["stop.rule"] = nameOf(kStopClamp, c.stop.rule == StopRule::clamp1967);
-  a["aero.nonlinear"] = text(c.aero.nonlinear);
+  AttributeWriter aero(a, "aero.");
+  visitAeroFields(aero, c.aero);
   a["aero.table"] = c.aero_table;
-  a["aero.alpha_up"] = text(c.aero.alpha_up);
-  a["aero.alpha_down"] = text(c.aero.alpha_down);
-  a["aero.v_floor"] = text(c.aero.v_floor);
   a["wind.kind"] = c.wind.kind;
   a["wind.profile"] = c.wind.profile_file;
   a["wind.envelope"] = c.wind.envelope;

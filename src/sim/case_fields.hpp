@@ -22,6 +22,14 @@ namespace lvsim {
 template <class E>
 using Names = std::vector<std::pair<const char*, E>>;
 
+inline const Names<Variant>& variantNames() {
+  static const Names<Variant> n{{"resolved", Variant::Resolved}, {"1967-literal", Variant::Literal1967}};
+  return n;
+}
+inline const Names<Interp>& interpNames() {
+  static const Names<Interp> n{{"linear", Interp::Linear}, {"cubic", Interp::Cubic}};
+  return n;
+}
 inline const Names<SolverKind>& solverKindNames() {
   static const Names<SolverKind> n{{"cvode", SolverKind::Cvode}, {"arkode", SolverKind::Arkode}, {"rkg", SolverKind::Rkg}};
   return n;
@@ -143,6 +151,23 @@ void visitStopFields(V& v, Stop& s) {
   v.choice({"impact", "1", "impact law at the stop"}, s.impact, impactLawNames());
   v.number({"release_eps", "rad/s^2", "release when s beta''_free < -release_eps"}, s.release_eps,
            Range::nonNegative);
+}
+
+// [aero] (its table key names a file and is read by the reader).
+template <class V, class Aero>
+void visitAeroFields(V& v, Aero& a) {
+  v.flag({"nonlinear", "1", "E26 nonlinear rigid-body aero (needs the table)"}, a.nonlinear);
+  v.quantity({"alpha_up", "rad", "switch to the table when |alpha| rises through this"}, a.alpha_up);
+  v.quantity({"alpha_down", "rad", "switch back when |alpha| falls through this; 0 < alpha_down < alpha_up"},
+             a.alpha_down);
+  v.number({"v_floor", "m/s", "floor of V in alpha = phi - Y'/V + alpha_w"}, a.v_floor, Range::positive);
+}
+
+// The top-level choices (the vehicle file, t0 and t_final are read by the reader).
+template <class V, class Case>
+void visitTopFields(V& v, Case& c) {
+  v.choice({"variant", "1", "Section 2 variant (E3/E4)"}, c.variant, variantNames());
+  v.choice({"interp", "1", "coefficient interpolation in time"}, c.interp, interpNames());
 }
 
 // [output]
