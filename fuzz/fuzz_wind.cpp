@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (const toml::table* w = root["wind"].as_table()) {
       const WindCase c = parseWindCase(*w, path);
-      if (c.kind == "measured") buildWindSetup(c, nullptr);
+      if (c.kind == "measured") buildWindSetup(readWindSpec(c), nullptr);
     }
   });
   return 0;
