@@ -1,6 +1,5 @@
 #include "cli/cmd_run.hpp"
 
-#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -18,53 +17,37 @@ namespace lvsim {
 namespace {
 
 struct RunArgs {
-  std::string case_file, output, solver, method, table, breakpoints, init = "case";
-  double dt = 0, rtol = 0;
+  std::string case_file, output, solver, init = "case";
+  std::string method, table, dt, rtol, breakpoints;  // [solver] overrides, as text for the case's field list
   bool list_states = false;
   CLI::Option *dt_opt = nullptr, *rtol_opt = nullptr, *method_opt = nullptr, *table_opt = nullptr,
               *breakpoints_opt = nullptr;
 };
 
-// An override the chosen integrator does not read is an error, not silently dropped (the same
-// ownership table as the case file's [solver] keys).
-void requireApplies(const RunCase& c, const CLI::Option* opt) {
-  if (opt->count()) requireSolverKey(c, opt->get_name().substr(2), opt->get_name());
-}
-
-double positiveFinite(const CLI::Option* opt, double v) {
-  if (!(std::isfinite(v) && v > 0)) throw InputError("", opt->get_name(), 0, "must be finite and > 0, got " + opt->as<std::string>());
-  return v;
-}
-
 // --method: the case's BDF-only or order settings must still hold for the new method.
-void overrideMethod(const std::string& method, CvodeOptions& o) {
-  o.method = method == "adams" ? CvodeMethod::adams : CvodeMethod::bdf;
+void checkMethod(const CvodeOptions& o) {
   if (o.stald && o.method != CvodeMethod::bdf)
-    throw InputError("", "--method", 0, method + ", but the case sets solver.stald = true (BDF only)");
+    throw InputError("", "--method", 0, "adams, but the case sets solver.stald = true (BDF only)");
   if (o.method == CvodeMethod::bdf && o.max_order > 5)
     throw InputError("", "--method", 0, "bdf, but the case sets solver.max_order = " + std::to_string(o.max_order) + " (BDF: 1..5)");
 }
 
-// Command-line overrides of the case file (recorded in the output's command_line and /config).
+// Command-line overrides of the case file (recorded in the output's command_line and /config). Each
+// is the [solver] key of its name, read through the case's field list: one that the chosen
+// integrator does not read, a NaN or an out-of-range value is an error, not silently dropped.
 void applyOverrides(const RunArgs& a, RunCase& c) {
   if (a.solver == "cvode") c.solver = SolverKind::Cvode;
   else if (a.solver == "arkode") c.solver = SolverKind::Arkode;
   else if (a.solver == "rkg") c.solver = SolverKind::Rkg;
   else if (!a.solver.empty()) throw InputError("", "--solver", 0, "unknown integrator '" + a.solver + "' (cvode, arkode, rkg)");
-  for (const CLI::Option* opt : {a.method_opt, a.table_opt, a.dt_opt, a.rtol_opt, a.breakpoints_opt}) requireApplies(c, opt);
-  if (a.method_opt->count()) overrideMethod(a.method, c.cvode);
-  if (a.table_opt->count()) {
-    if (!findArkodeTable(a.table)) throw InputError("", "--table", 0, "unknown ARKODE table '" + a.table + "'");
-    c.arkode.table = a.table;
-  }
-  if (a.dt_opt->count()) c.rkg.dt = positiveFinite(a.dt_opt, a.dt);
-  if (a.rtol_opt->count()) c.cvode.rtol = c.arkode.rtol = positiveFinite(a.rtol_opt, a.rtol);
-  if (a.breakpoints_opt->count()) {
-    const BreakpointPolicy p = a.breakpoints == "ignore" ? BreakpointPolicy::ignore
-                               : a.breakpoints == "stop" ? BreakpointPolicy::stop
-                                                         : BreakpointPolicy::reinit;
-    c.cvode.breakpoints = c.arkode.breakpoints = p;
-  }
+  const std::pair<const CLI::Option*, const std::string*> overrides[] = {
+      {a.method_opt, &a.method}, {a.table_opt, &a.table}, {a.dt_opt, &a.dt}, {a.rtol_opt, &a.rtol},
+      {a.breakpoints_opt, &a.breakpoints}};
+  for (const auto& [opt, value] : overrides)
+    if (opt->count()) overrideSolverKey(c, opt->get_name().substr(2), *value, opt->get_name());
+  if (a.method_opt->count()) checkMethod(c.cvode);
+  if (a.table_opt->count() && !findArkodeTable(c.arkode.table))
+    throw InputError("", "--table", 0, "unknown ARKODE table '" + a.table + "'");
   if (c.solver == SolverKind::Rkg && !(c.rkg.dt > 0))
     throw InputError(c.file, "solver.dt", 0, "the RKG path needs a step: solver.dt or --dt");
   c.options.accel = accelMethodOf(c);  // /config records the method the overridden run uses
@@ -130,8 +113,8 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   args->method_opt = sub->add_option("--method", args->method, "override the CVODE method")
                          ->check(CLI::IsMember({"bdf", "adams"}));
   args->table_opt = sub->add_option("--table", args->table, "override the ARKODE table (docs/case-format.md)");
-  args->dt_opt = sub->add_option("--dt", args->dt, "RKG step (s)");
-  args->rtol_opt = sub->add_option("--rtol", args->rtol, "CVODE / ARKODE relative tolerance");
+  args->dt_opt = sub->add_option("--dt", args->dt, "RKG step (s)")->type_name("FLOAT");
+  args->rtol_opt = sub->add_option("--rtol", args->rtol, "CVODE / ARKODE relative tolerance")->type_name("FLOAT");
   args->breakpoints_opt = sub->add_option("--breakpoints", args->breakpoints, "CVODE / ARKODE breakpoint policy")
                               ->check(CLI::IsMember({"ignore", "stop", "reinit"}));
   sub->add_option("--init", args->init, "initial state: the case's [initial], the full trim or the drift trim at t0")

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "io/input_limits.hpp"
+#include "io/number.hpp"
 #include "io/toml_section.hpp"
 #include "model/format.hpp"
 #include "io/errors.hpp"
@@ -143,6 +144,55 @@ class AttributeWriter {
   void put(const Field& f, std::string v) { a_[prefix_ + f.key] = std::move(v); }
   std::map<std::string, std::string>& a_;
   std::string prefix_;
+};
+
+// Sets the one listed field named `key` from command-line text (an override), with the field's own
+// kind and range; errors name the option.
+class FieldOverride {
+ public:
+  FieldOverride(std::string key, std::string value, std::string option)
+      : key_(std::move(key)), value_(std::move(value)), option_(std::move(option)) {}
+  void number(const Field& f, double& x, Range r) {
+    if (key_ != f.key) return;
+    found_ = true;
+    std::string why;  // the message below says what is wrong for every kind of bad text
+    const std::optional<double> v = parseDecimal(value_, &why);
+    const bool ok = v && withinMagnitude(*v) && (r != Range::positive || *v > 0) && (r != Range::nonNegative || *v >= 0);
+    if (!ok)
+      fail(std::string("must be finite") + (r == Range::positive ? " and > 0" : r == Range::nonNegative ? " and >= 0" : "") +
+           ", got " + value_);
+    x = *v;
+  }
+  template <class E>
+  void choice(const Field& f, E& x, const Names<E>& names) {
+    if (key_ != f.key) return;
+    found_ = true;
+    for (const auto& [n, e] : names)
+      if (value_ == n) {
+        x = e;
+        return;
+      }
+    fail("unknown value '" + value_ + "'");
+  }
+  void text(const Field& f, std::string& x) {
+    if (key_ != f.key) return;
+    found_ = true;
+    x = value_;
+  }
+  template <class... Rest>
+  void quantity(const Field&, Rest&&...) {}
+  template <class... Rest>
+  void integer(const Field&, Rest&&...) {}
+  template <class... Rest>
+  void flag(const Field&, Rest&&...) {}
+  template <class... Rest>
+  void tolerance(const Field&, Rest&&...) {}
+  bool found() const { return found_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw InputError("", option_, 0, what); }
+  std::string key_, value_, option_;
+  bool found_ = false;
 };
 
 // ---------------- [control] ----------------
@@ -523,6 +573,14 @@ void requireSolverKey(const RunCase& c, const std::string& key, const std::strin
   std::string names;
   for (const Reader* r : readers) names += (names.empty() ? "" : " and ") + std::string(r->name);
   throw InputError("", option, 0, "applies to " + names + " only, but the integrator is " + integratorName(c));
+}
+
+void overrideSolverKey(RunCase& c, const std::string& key, const std::string& value, const std::string& option) {
+  requireSolverKey(c, key, option);
+  FieldOverride o(key, value, option);
+  visitIntegratorFields(o, c, c.solver);
+  if (!o.found()) throw std::logic_error("overrideSolverKey: '" + key + "' is no overridable [solver] field");
+  if (key == "rule") setStopRule(c, c.rkg.rule);
 }
 
 AccelMethod accelMethodOf(const RunCase& c) {

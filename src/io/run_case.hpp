@@ -29,6 +29,10 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c);
 // An override of the [solver] key `key` (the command line's `option`) that c's integrator does not
 // read is an error, as the key itself in the case file is: throws InputError naming the option.
 void requireSolverKey(const RunCase& c, const std::string& key, const std::string& option);
+// A command-line override of the [solver] key `key` of c's integrator, given as text: the key's
+// field list entry (sim/case_fields.hpp) gives its kind and range (a NaN, an out-of-range number
+// or an unknown name is an error naming `option`). Rules between keys are the caller's.
+void overrideSolverKey(RunCase& c, const std::string& key, const std::string& value, const std::string& option);
 
 // The right-hand-side method a case uses: LU on CVODE, the cascade (exact or tables) on RKG.
 AccelMethod accelMethodOf(const RunCase& c);
