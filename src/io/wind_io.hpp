@@ -3,7 +3,6 @@
 // reference trajectories (CSV with units in the header), the [wind] table of a case file, and CSV output.
 // Formats: docs/wind.md. All errors are InputError ("file:line: key: what").
 #include <iosfwd>
-#include <limits>
 #include <map>
 #include <string>
 #include <toml++/toml.h>
