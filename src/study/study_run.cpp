@@ -8,10 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lvsim/io/run_case.hpp"
 #include "lvsim/io/compare.hpp"
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/h5file.hpp"
+#include "lvsim/io/run_case.hpp"
 #include "lvsim/model/format.hpp"
 #include "lvsim/sim/simulate.hpp"
 
@@ -80,8 +80,7 @@ RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector
   c.solver = m.solver;
   if (m.solver == SolverKind::Rkg) {
     c.rkg.dt = m.dt;
-    c.rkg.rule = m.rule;
-    c.stop.rule = m.rule == StopRule::clamp1967 ? StopEquations::Clamp1967 : StopEquations::Event;
+    setStopRule(c, m.rule);
     c.rkg_coefficients = m.coefficients;
     return c;
   }

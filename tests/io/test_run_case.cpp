@@ -4,10 +4,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/run_case.hpp"
+#include "lvsim/sim/case_fields.hpp"
 
 namespace fs = std::filesystem;
 using namespace lvsim;
@@ -83,7 +85,7 @@ TEST(RunCase, SaturnReferenceCase) {
   EXPECT_EQ(g.breakpoints(), (std::vector<double>{105.63, 130.63}));
   EXPECT_DOUBLE_EQ(c.stop.beta_max, 5.15 * kDeg);
   EXPECT_EQ(c.stop.impact, ImpactLaw::Seed);
-  EXPECT_EQ(c.stop.rule, StopEquations::Event);
+  EXPECT_EQ(c.stop.rule, StopRule::held);
   EXPECT_EQ(c.wind.kind, "synthetic");
   EXPECT_EQ(c.wind.trigger, WindTrigger::MaxQ);
   EXPECT_TRUE(fs::exists(c.wind.profile_file));
@@ -172,7 +174,7 @@ F_N_1 = 0.0
   EXPECT_EQ(c.solver, SolverKind::Rkg);
   EXPECT_EQ(c.rkg.dt, 0.002);
   EXPECT_EQ(c.rkg.rule, StopRule::clamp1967);
-  EXPECT_EQ(c.stop.rule, StopEquations::Clamp1967);  // follows the solver rule when not given
+  EXPECT_EQ(c.stop.rule, StopRule::clamp1967);  // follows the solver rule when not given
   EXPECT_EQ(c.options.accel, AccelMethod::CascadeTables);
   EXPECT_EQ(c.rkg.output_dt, 0.01);
   EXPECT_EQ(c.rkg.t_end, 10.0);
@@ -228,4 +230,36 @@ TEST(RunCase, BadCaseCorpus) {
     EXPECT_EQ(msg.find('\n'), std::string::npos) << "not one line";
   }
   EXPECT_GE(n, 15);
+}
+
+// docs/case-format.md documents every key of the field lists (sim/case_fields.hpp) in its section:
+// a key added to a list and not to the docs fails here.
+TEST(RunCase, DocsNameEveryFieldListKey) {
+  std::ifstream in(kSrc + "/docs/case-format.md");
+  std::map<std::string, std::string> section;  // "## ..." heading -> its text
+  std::string line, heading;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) heading = line;
+    section[heading] += line + "\n";
+  }
+  auto text = [&](const std::string& title) {
+    for (const auto& [h, t] : section)
+      if (h.find(title) != std::string::npos) return t;
+    ADD_FAILURE() << "no section " << title;
+    return std::string();
+  };
+  SimCase c;
+  KeyCollector top, solver, stop, aero, output;
+  visitTopFields(top, c);
+  for (SolverKind k : {SolverKind::Cvode, SolverKind::Arkode, SolverKind::Rkg}) visitIntegratorFields(solver, c, k);
+  visitSolverCommonFields(solver, c);
+  visitStopFields(stop, c.stop);
+  visitAeroFields(aero, c.aero);
+  visitOutputFields(output, c);
+  for (const auto& [table, keys] : {std::pair{"Top level", top.keys}, {"`[solver]`", solver.keys},
+                                    {"`[stop]`", stop.keys}, {"`[aero]`", aero.keys}, {"`[output]`", output.keys}}) {
+    const std::string t = text(table);
+    EXPECT_GE(keys.size(), 2u) << table;
+    for (const std::string& k : keys) EXPECT_NE(t.find("`" + k + "`"), std::string::npos) << table << "." << k;
+  }
 }
