@@ -8,14 +8,8 @@
 set -u
 LVSIM=$1
 SRC=$2
-PY=/usr/bin/python3
 STUDY=$SRC/configs/studies/accuracy_small.toml
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-
-# Same numbers: every dataset and every attribute, except CPU times and the invocation's provenance.
-same() { $PY "$SRC/tests/support/study_same.py" "$1" "$2" || fail "$1 and $2 differ"; }
+. "$SRC/tests/support/study_check.sh"
 
 # 1. -j 1 and -j 2
 "$LVSIM" study accuracy "$STUDY" -o "$W/j1" -j 1 --no-report 2> "$W/j1.err" || { cat "$W/j1.err"; fail "-j 1 study"; }
@@ -61,23 +55,13 @@ assert s["cvode"].max_rel_peak_bending.dims == ("config", "rtol") and lvsim.kind
 PYEOF
 
 # 4. Bad input: one line naming the key, exit 2, nothing written.
-bad() {  # bad NAME EXPECTED-FRAGMENT [extra sed on the study file]
-  local name=$1 expect=$2 out=$W/bad_$1
-  "$LVSIM" study accuracy "$W/$name.toml" -o "$out" --no-report > /dev/null 2> "$W/$name.err"
-  local rc=$?
-  [ $rc -eq 2 ] || fail "$name: exit $rc, expected 2"
-  [ "$(wc -l < "$W/$name.err")" -eq 1 ] || [ "$name" = refused ] || { cat "$W/$name.err"; fail "$name: not one line"; }
-  grep -q -- "$expect" "$W/$name.err" || { cat "$W/$name.err"; fail "$name: message lacks '$expect'"; }
-  [ -e "$out" ] && fail "$name: $out was written"
-  return 0
-}
 sed "s#\"../../tests#\"$SRC/tests#" "$STUDY" > "$W/base.toml"
 { cat "$W/base.toml"; echo "colour = 1"; } > "$W/unknown.toml"
 awk '/^\[rkg\]/{exit} {print}' "$W/base.toml" | sed 's/^rtol = .*/rtol = []/' > "$W/empty.toml"
 sed 's/^resolve = .*/resolve = 1e-12/' "$W/base.toml" > "$W/refused.toml"
-bad unknown "colour"
-bad empty "grid\[1\].rtol: empty list"
-bad refused "reference.resolve: the two reference solutions differ by"
+bad accuracy unknown "colour"
+bad accuracy empty "grid\[1\].rtol: empty list"
+bad accuracy refused "reference.resolve: the two reference solutions differ by" multiline
 touch "$W/afile"
 "$LVSIM" study accuracy "$W/base.toml" -o "$W/afile" --no-report > /dev/null 2> "$W/file.err"
 [ $? -eq 2 ] || fail "DIR a file: exit code"

@@ -8,12 +8,8 @@
 set -u
 LVSIM=$1
 SRC=$2
-PY=/usr/bin/python3
 STUDY=$SRC/configs/studies/events_small.toml
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-same() { $PY "$SRC/tests/support/study_same.py" "$1" "$2" || fail "$1 and $2 differ"; }
+. "$SRC/tests/support/study_check.sh"
 
 "$LVSIM" study events "$STUDY" -o "$W/j1" -j 1 --no-report 2> "$W/j1.err" || { cat "$W/j1.err"; fail "-j 1 study"; }
 grep -q "reference events: 6, max |t_b - t_a|" "$W/j1.err" || { cat "$W/j1.err"; fail "reference event agreement not printed"; }
@@ -43,19 +39,9 @@ assert np.all(located < held / 10), (held, located)
 assert np.all(r["event_count_diff"][()] == 0)
 PYEOF
 
-bad() {  # bad NAME EXPECTED-FRAGMENT
-  local name=$1 expect=$2 out=$W/bad_$1
-  "$LVSIM" study events "$W/$name.toml" -o "$out" --no-report > /dev/null 2> "$W/$name.err"
-  local rc=$?
-  [ $rc -eq 2 ] || fail "$name: exit $rc, expected 2"
-  [ "$(wc -l < "$W/$name.err")" -eq 1 ] || { cat "$W/$name.err"; fail "$name: not one line"; }
-  grep -q -- "$expect" "$W/$name.err" || { cat "$W/$name.err"; fail "$name: message lacks '$expect'"; }
-  [ -e "$out" ] && fail "$name: $out was written"
-  return 0
-}
 sed "s#case = \"#case = \"$SRC/configs/studies/#" "$STUDY" > "$W/base.toml"
 { cat "$W/base.toml"; echo "contacts = 3"; } > "$W/unknown.toml"
 sed 's/^dt = .*/dt = []/' "$W/base.toml" > "$W/empty.toml"
-bad unknown "contacts"
-bad empty "rkg.dt: empty list"
+bad events unknown "contacts"
+bad events empty "rkg.dt: empty list"
 echo "check_study_events: ok"

@@ -10,12 +10,8 @@
 set -u
 LVSIM=$1
 SRC=$(cd "$2" && pwd)
-PY=/usr/bin/python3
 STUDY=$SRC/configs/studies/stiffness_small.toml
-W=$(mktemp -d)
-trap 'rm -rf "$W"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-same() { $PY "$SRC/tests/support/study_same.py" "$1" "$2" || fail "$1 and $2 differ"; }
+. "$SRC/tests/support/study_check.sh"
 
 # 1. -j 1 and -j 2, the progress line.
 "$LVSIM" study stiffness "$STUDY" -o "$W/j1" -j 1 --no-report 2> "$W/j1.err" || { cat "$W/j1.err"; fail "-j 1 study"; }
@@ -98,16 +94,6 @@ assert (np.abs(z.real) <= 1e-12 * np.maximum(np.abs(z), 1)).all()
 PYEOF
 
 # 6. Bad input: one line naming the key, exit 2, nothing written.
-bad() {  # bad NAME EXPECTED-FRAGMENT
-  local name=$1 expect=$2 out=$W/bad_$1
-  "$LVSIM" study stiffness "$W/$name.toml" -o "$out" --no-report > /dev/null 2> "$W/$name.err"
-  local rc=$?
-  [ $rc -eq 2 ] || fail "$name: exit $rc, expected 2"
-  [ "$(wc -l < "$W/$name.err")" -eq 1 ] || { cat "$W/$name.err"; fail "$name: not one line"; }
-  grep -q -- "$expect" "$W/$name.err" || { cat "$W/$name.err"; fail "$name: message lacks '$expect'"; }
-  [ -e "$out" ] && fail "$name: $out was written"
-  return 0
-}
 sed "s#\"../../tests#\"$SRC/tests#" "$STUDY" > "$W/base.toml"
 { cat "$W/base.toml"; echo "colour = 1"; } > "$W/unknown.toml"
 sed 's/^rtol = .*/rtol = []/' "$W/base.toml" > "$W/empty.toml"
@@ -116,11 +102,11 @@ sed 's/^every = .*/every = 2.0\ntimes = [1.0]/' "$W/base.toml" > "$W/both.toml"
 sed 's/^every = .*/times = [1.0, 5.0]/' "$W/base.toml" > "$W/outside.toml"
 { cat "$W/base.toml"; echo 'atol = ["scaled"]'; } > "$W/scaled.toml"
 { cat "$W/base.toml"; echo '[reference]'; echo 'resolve = 1e-7'; } > "$W/reference.toml"
-bad unknown "colour"
-bad empty "grid\[1\].rtol: empty list"
-bad notimes "times: empty list"
-bad both "every: give exactly one of"
-bad outside "times: t = 5 s is outside the span"
-bad scaled "atol: a stiffness study's runs use the scalar atol"
-bad reference "reference"
+bad stiffness unknown "colour"
+bad stiffness empty "grid\[1\].rtol: empty list"
+bad stiffness notimes "times: empty list"
+bad stiffness both "every: give exactly one of"
+bad stiffness outside "times: t = 5 s is outside the span"
+bad stiffness scaled "atol: a stiffness study's runs use the scalar atol"
+bad stiffness reference "reference"
 echo "check_study_stiffness: ok"
