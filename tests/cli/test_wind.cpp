@@ -308,8 +308,9 @@ TEST(WindCsv, MalformedFilesGiveOneLineErrorsWithFileLineColumn) {
       {"wind_field_count.csv", ":3: expected 3 fields, found 2"},
       {"wind_direction_range.csv", ":3: direction: out of range"}};
   for (const auto& [name, expect] : cases) {
-    const std::string msg = errorOf([&] { readMeasuredWindCsv(kData + name); });
-    EXPECT_EQ(msg.rfind(kData + name + expect, 0), 0u) << msg;
+    const std::string file = kData + name;  // a lambda cannot capture a structured binding (C++17)
+    const std::string msg = errorOf([&] { readMeasuredWindCsv(file); });
+    EXPECT_EQ(msg.rfind(file + expect, 0), 0u) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   }
 }
