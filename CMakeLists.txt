@@ -124,60 +124,60 @@ install(FILES ${CMAKE_BINARY_DIR}/lvsimConfig.cmake ${CMAKE_BINARY_DIR}/lvsimCon
   DESTINATION ${LVSIM_CMAKE_DIR})
 
 if(LVSIM_BUILD_TESTS)
-find_package(GTest REQUIRED)
-enable_testing()
-include(GoogleTest)
-# Tests live in folders that mirror src/ (tests/model, tests/solvers, tests/sim, tests/io, tests/cli):
-# a test in tests/<layer>/ links lvsim_<layer>, the smallest library that has what it includes
-# (tests/cli/check_layers.sh keeps it from including a layer above). ctest labels, one per test
-# (gtest_discover_tests would split a list into property names): unit (GoogleTest programs), cli
-# (command-level scripts), study (the study commands), slow (the reference vehicle's flight, many
-# runs) and package (install + examples/). The sanitizer pass (scripts/test.sh --sanitize) builds
-# without the slow and package tests (LVSIM_SLOW_TESTS=OFF).
-set(LVSIM_SLOW_TESTS_LIST test_trim_reference test_arkode check_study check_study_reference check_study_stiffness
-    check_cross_validation)
-# lvsim_label(NAME KIND OUT): OUT = the test's label, or "" if it is not built in this configuration.
-function(lvsim_label name kind out)
-  if(name STREQUAL check_examples)
-    set(label package)
-  elseif(name IN_LIST LVSIM_SLOW_TESTS_LIST)
-    set(label slow)
-  elseif(name MATCHES "study")
-    set(label study)
-  else()
-    set(label ${kind})
-  endif()
-  if(NOT LVSIM_SLOW_TESTS AND label MATCHES "^(slow|package)$")
-    set(label "")
-  endif()
-  set(${out} "${label}" PARENT_SCOPE)
-endfunction()
-foreach(layer model solvers sim io study cli)
-  file(GLOB layer_tests CONFIGURE_DEPENDS tests/${layer}/test_*.cpp)
-  foreach(src ${layer_tests})
-    get_filename_component(name ${src} NAME_WE)
-    lvsim_label(${name} unit label)
-    if(NOT label)
-      continue()
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  # Tests live in folders that mirror src/ (tests/model, tests/solvers, tests/sim, tests/io, tests/cli):
+  # a test in tests/<layer>/ links lvsim_<layer>, the smallest library that has what it includes
+  # (tests/cli/check_layers.sh keeps it from including a layer above). ctest labels, one per test
+  # (gtest_discover_tests would split a list into property names): unit (GoogleTest programs), cli
+  # (command-level scripts), study (the study commands), slow (the reference vehicle's flight, many
+  # runs) and package (install + examples/). The sanitizer pass (scripts/test.sh --sanitize) builds
+  # without the slow and package tests (LVSIM_SLOW_TESTS=OFF).
+  set(LVSIM_SLOW_TESTS_LIST test_trim_reference test_arkode check_study check_study_reference check_study_stiffness
+      check_cross_validation)
+  # lvsim_label(NAME KIND OUT): OUT = the test's label, or "" if it is not built in this configuration.
+  function(lvsim_label name kind out)
+    if(name STREQUAL check_examples)
+      set(label package)
+    elseif(name IN_LIST LVSIM_SLOW_TESTS_LIST)
+      set(label slow)
+    elseif(name MATCHES "study")
+      set(label study)
+    else()
+      set(label ${kind})
     endif()
-    add_executable(${name} ${src})
-    target_include_directories(${name} PRIVATE tests)
-    target_link_libraries(${name} PRIVATE lvsim_${layer} GTest::gtest_main)
-    target_compile_definitions(${name} PRIVATE
-      LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LVSIM_BINARY="$<TARGET_FILE:lvsim>")
-    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+    if(NOT LVSIM_SLOW_TESTS AND label MATCHES "^(slow|package)$")
+      set(label "")
+    endif()
+    set(${out} "${label}" PARENT_SCOPE)
+  endfunction()
+  foreach(layer model solvers sim io study cli)
+    file(GLOB layer_tests CONFIGURE_DEPENDS tests/${layer}/test_*.cpp)
+    foreach(src ${layer_tests})
+      get_filename_component(name ${src} NAME_WE)
+      lvsim_label(${name} unit label)
+      if(NOT label)
+        continue()
+      endif()
+      add_executable(${name} ${src})
+      target_include_directories(${name} PRIVATE tests)
+      target_link_libraries(${name} PRIVATE lvsim_${layer} GTest::gtest_main)
+      target_compile_definitions(${name} PRIVATE
+        LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LVSIM_BINARY="$<TARGET_FILE:lvsim>")
+      gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+    endforeach()
   endforeach()
-endforeach()
-# Command-level tests (bad-input corpora, HDF5 readers, the commands) are shell scripts in tests/cli/.
-file(GLOB LVSIM_SCRIPT_TESTS CONFIGURE_DEPENDS tests/cli/check_*.sh)
-foreach(script ${LVSIM_SCRIPT_TESTS})
-  get_filename_component(name ${script} NAME_WE)
-  lvsim_label(${name} cli label)
-  if(label)
-    add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:lvsim> ${CMAKE_SOURCE_DIR})
-    set_tests_properties(${name} PROPERTIES LABELS ${label})
-  endif()
-endforeach()
+  # Command-level tests (bad-input corpora, HDF5 readers, the commands) are shell scripts in tests/cli/.
+  file(GLOB LVSIM_SCRIPT_TESTS CONFIGURE_DEPENDS tests/cli/check_*.sh)
+  foreach(script ${LVSIM_SCRIPT_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    lvsim_label(${name} cli label)
+    if(label)
+      add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:lvsim> ${CMAKE_SOURCE_DIR})
+      set_tests_properties(${name} PROPERTIES LABELS ${label})
+    endif()
+  endforeach()
 endif()
 
 if(LVSIM_FUZZ)
