@@ -127,7 +127,7 @@ if(LVSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   include(GoogleTest)
-  # Tests live in folders that mirror src/ (tests/model, tests/solvers, tests/sim, tests/io, tests/cli):
+  # Tests live in folders that mirror src/ (tests/model, solvers, sim, io, study, cli):
   # a test in tests/<layer>/ links lvsim_<layer>, the smallest library that has what it includes
   # (tests/cli/check_layers.sh keeps it from including a layer above). ctest labels, one per test
   # (gtest_discover_tests would split a list into property names): unit (GoogleTest programs), cli
