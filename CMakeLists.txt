@@ -131,9 +131,9 @@ if(LVSIM_BUILD_TESTS)
   # a test in tests/<layer>/ links lvsim_<layer>, the smallest library that has what it includes
   # (tests/cli/check_layers.sh keeps it from including a layer above). ctest labels, one per test
   # (gtest_discover_tests would split a list into property names): unit (GoogleTest programs), cli
-  # (command-level scripts), study (the study commands), slow (the reference vehicle's flight, many
-  # runs) and package (install + examples/). The sanitizer pass (scripts/test.sh --sanitize) builds
-  # without the slow and package tests (LVSIM_SLOW_TESTS=OFF).
+  # (command-level scripts), study (the study commands), slow (the reference vehicle's Data Program
+  # or flight, many runs) and package (install + examples/). The sanitizer pass
+  # (scripts/test.sh --sanitize) builds without the slow and package tests (LVSIM_SLOW_TESTS=OFF).
   set(LVSIM_SLOW_TESTS_LIST test_trim_reference test_arkode test_saturn_v check_study check_study_reference check_study_stiffness
       check_cross_validation)
   # lvsim_label(NAME KIND OUT): OUT = the test's label, or "" if it is not built in this configuration.
