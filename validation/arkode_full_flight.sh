@@ -2,9 +2,9 @@
 # On demand (about 10 CPU-minutes): ARKODE against CVODE Adams over the whole reference flight
 # (configs/saturn_v_as506_case.toml, t0 .. t_final), the check tests/io/test_arkode.cpp makes on
 # 70-75 s only. A first pass (Adams, rtol 1e-8) gives each state's peak; then Adams, an explicit
-# RK of order 5 (Dormand-Prince 7-4-5) and an ESDIRK of order 5 run at rtol 1e-12 with
+# RK of order 5 (Dormand-Prince 7-4-5) and an ESDIRK of order 5 (Kvaerno 7-4-5) run at rtol 1e-12 with
 # atol_i = 1e-12 max(peak_i, 1e-6 max peak) on every state, and each ARKODE run is compared with
-# Adams (lvsim compare): the issue's bound is 1e-8 of peak on every state.
+# Adams (lvsim compare): the bound is 1e-8 of peak on every state (docs/case-format.md has the figures).
 #   bash validation/arkode_full_flight.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +33,7 @@ print(f"scaled atol on {len(names)} states, {atol.min():.3e} .. {atol.max():.3e}
 PY
 "$lvsim" run -q "$out/tight.toml" --method adams --rtol 1e-12 -o "$out/adams.h5"
 status=0
-for table in ARKODE_DORMAND_PRINCE_7_4_5 ARKODE_ESDIRK547L2SA2_7_4_5; do
+for table in ARKODE_DORMAND_PRINCE_7_4_5 ARKODE_KVAERNO_7_4_5; do
   "$lvsim" run -q "$out/tight.toml" --solver arkode --table "$table" --rtol 1e-12 -o "$out/$table.h5"
   "$lvsim" compare "$out/$table.h5" "$out/adams.h5" --vars "${states[@]}" --csv "$out/$table.csv" > "$out/$table.txt" || true
   $py - "$out/$table.csv" "$table" <<'PY' || status=1
