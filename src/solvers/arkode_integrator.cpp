@@ -14,6 +14,8 @@
 #include <limits>
 #include <sstream>
 
+#include "lvsim/solvers/sundials_callback.hpp"
+
 namespace lvsim {
 
 namespace {
@@ -177,18 +179,6 @@ bool allFinite(const double* v, int n) {
 
 // As the CVODE trampolines: model exceptions fatal (-1, message kept), a non-finite forcing
 // recoverable (+1: ARKODE retries with a smaller step).
-template <class F>
-int guarded(Impl* d, const char* what, F&& f) {
-  try {
-    return f();
-  } catch (const std::exception& e) {
-    d->callback_error = std::string(what) + " threw: " + e.what();
-  } catch (...) {
-    d->callback_error = std::string(what) + " threw a non-standard exception";
-  }
-  return -1;
-}
-
 int finiteOr(Impl* d, double t, const double* v) {
   if (allFinite(v, d->n)) return 0;
   d->t_nonfinite = t;
@@ -198,7 +188,7 @@ int finiteOr(Impl* d, double t, const double* v) {
 // Explicit part: all of F (ERK) or its y-independent part F(t, 0) (ImEx).
 extern "C" int arkFe(sunrealtype t, N_Vector y, N_Vector f, void* ud) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "forcing", [&] {
+  return guardedCallback(d->callback_error, "forcing", [&] {
     double* out = N_VGetArrayPointer(f);
     d->forcing(t, d->table.kind == ArkodeTableKind::imex ? d->zero.data() : N_VGetArrayPointer(y), out);
     return finiteOr(d, t, out);
@@ -208,7 +198,7 @@ extern "C" int arkFe(sunrealtype t, N_Vector y, N_Vector f, void* ud) {
 // Implicit part: all of F (DIRK) or F(t, y) - F(t, 0) (ImEx).
 extern "C" int arkFi(sunrealtype t, N_Vector y, N_Vector f, void* ud) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "forcing", [&] {
+  return guardedCallback(d->callback_error, "forcing", [&] {
     double* out = N_VGetArrayPointer(f);
     d->forcing(t, N_VGetArrayPointer(y), out);
     if (d->table.kind == ArkodeTableKind::imex) {
@@ -221,7 +211,7 @@ extern "C" int arkFi(sunrealtype t, N_Vector y, N_Vector f, void* ud) {
 
 extern "C" int arkRoots(sunrealtype t, N_Vector y, sunrealtype* g, void* ud) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "witnesses", [&] {
+  return guardedCallback(d->callback_error, "witnesses", [&] {
     d->model.witnesses(t, N_VGetArrayPointer(y), g);
     if (allFinite(g, d->model.numWitnesses())) return 0;
     d->callback_error = "witness function returned a non-finite value";
@@ -231,7 +221,7 @@ extern "C" int arkRoots(sunrealtype t, N_Vector y, sunrealtype* g, void* ud) {
 
 extern "C" int arkMass(sunrealtype t, SUNMatrix Mm, void* ud, N_Vector, N_Vector, N_Vector) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "mass matrix", [&] {
+  return guardedCallback(d->callback_error, "mass matrix", [&] {
     d->form->massMatrix(t, d->M);
     if (!d->M.allFinite()) {
       d->callback_error = "mass matrix has a non-finite entry";

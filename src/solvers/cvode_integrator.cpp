@@ -16,6 +16,8 @@
 #include <limits>
 #include <sstream>
 
+#include "lvsim/solvers/sundials_callback.hpp"
+
 namespace lvsim {
 
 namespace {
@@ -103,21 +105,9 @@ using Impl = CvodeIntegrator::Impl;
 // derivative is recoverable (+1): CVODE retries with a smaller step, which cures an overflow in a
 // too-long trial step; a persistent NaN ends, after CVODE's bounded retries, in
 // CV_REPTD_RHSFUNC_ERR / CV_FIRST_RHSFUNC_ERR with the report below as detail.
-template <class F>
-int guarded(Impl* d, const char* what, F&& f) {
-  try {
-    return f();
-  } catch (const std::exception& e) {
-    d->callback_error = std::string(what) + " threw: " + e.what();
-  } catch (...) {
-    d->callback_error = std::string(what) + " threw a non-standard exception";
-  }
-  return -1;
-}
-
 extern "C" int cvRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* ud) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "rhs", [&] {
+  return guardedCallback(d->callback_error, "rhs", [&] {
     d->model.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
     if (allFinite(N_VGetArrayPointer(ydot), d->n)) return 0;
     d->t_nonfinite = t;
@@ -128,7 +118,7 @@ extern "C" int cvRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* ud) {
 // A NaN in g would loop the Illinois root finder forever (llnl/sundials #258): fatal.
 extern "C" int cvRoots(sunrealtype t, N_Vector y, sunrealtype* g, void* ud) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "witnesses", [&] {
+  return guardedCallback(d->callback_error, "witnesses", [&] {
     d->model.witnesses(t, N_VGetArrayPointer(y), g);
     if (allFinite(g, d->model.numWitnesses())) return 0;
     d->callback_error = "witness function returned a non-finite value";
@@ -147,7 +137,7 @@ int evalJacobian(Impl* d, sunrealtype t, N_Vector y) {
 extern "C" int cvJacDense(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* ud, N_Vector,
                           N_Vector, N_Vector) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "jacobian", [&] {
+  return guardedCallback(d->callback_error, "jacobian", [&] {
     const int rc = evalJacobian(d, t, y);
     if (rc == 0) Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(Jm), d->n, d->n) = d->J;
     return rc;
@@ -157,7 +147,7 @@ extern "C" int cvJacDense(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, voi
 extern "C" int cvJacSparse(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, void* ud, N_Vector,
                            N_Vector, N_Vector) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "jacobian", [&] {
+  return guardedCallback(d->callback_error, "jacobian", [&] {
     const int rc = evalJacobian(d, t, y);
     if (rc != 0) return rc;
     Eigen::MatrixXd rest = d->J;  // what remains after taking the pattern's entries must be zero

@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "lvsim/solvers/sundials_callback.hpp"
+
 namespace lvsim {
 
 struct KinsolSolver::Impl {
@@ -55,21 +57,9 @@ std::string flagName(int flag) {
 
 // A model exception is unrecoverable (-1, its text kept); a non-finite value is recoverable (+1):
 // KINSOL's line search then backs off.
-template <class F>
-int guarded(Impl* d, const char* what, F&& f) {
-  try {
-    return f();
-  } catch (const std::exception& e) {
-    d->callback_error = std::string(what) + " threw: " + e.what();
-  } catch (...) {
-    d->callback_error = std::string(what) + " threw a non-standard exception";
-  }
-  return -1;
-}
-
 extern "C" int kinResidual(N_Vector uu, N_Vector fval, void* ud) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "residual", [&] {
+  return guardedCallback(d->callback_error, "residual", [&] {
     d->uk = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(uu), d->n);
     d->sys.residual(d->uk, d->Fk);
     if (d->Fk.size() != d->n) throw std::logic_error("residual of wrong size");
@@ -80,7 +70,7 @@ extern "C" int kinResidual(N_Vector uu, N_Vector fval, void* ud) {
 
 extern "C" int kinJacobian(N_Vector uu, N_Vector, SUNMatrix Jm, void* ud, N_Vector, N_Vector) {
   auto* d = static_cast<Impl*>(ud);
-  return guarded(d, "jacobian", [&] {
+  return guardedCallback(d->callback_error, "jacobian", [&] {
     d->uk = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(uu), d->n);
     d->sys.jacobian(d->uk, d->J);
     ++d->jacobian_evals;
