@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "lvsim/cli/cmd_case_keys.hpp"
 #include "lvsim/cli/cmd_compare.hpp"
 #include "lvsim/cli/cmd_data.hpp"
 #include "lvsim/cli/cmd_linearize.hpp"
@@ -29,6 +30,7 @@ int runCli(int argc, char** argv) {
   addTrimCommand(app, argc, argv);
   addStudyCommand(app, argc, argv);
   addLinearizeCommand(app, argc, argv);
+  addCaseKeysCommand(app);
   addVerbosityFlags(app);  // -q / -v on every subcommand above
   try {
     app.parse(argc, argv);

@@ -2,6 +2,8 @@
 
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "lvsim/cli/run_report.hpp"
 #include "lvsim/cli/verbosity.hpp"
@@ -34,11 +36,10 @@ void checkMethod(const CvodeOptions& o) {
 // Command-line overrides of the case file (recorded in the output's command_line and /config). Each
 // is the [solver] key of its name, read through the case's field list: one that the chosen
 // integrator does not read, a NaN or an out-of-range value is an error, not silently dropped.
-void applyOverrides(const RunArgs& a, RunCase& c) {
-  if (a.solver == "cvode") c.solver = SolverKind::Cvode;
-  else if (a.solver == "arkode") c.solver = SolverKind::Arkode;
-  else if (a.solver == "rkg") c.solver = SolverKind::Rkg;
-  else if (!a.solver.empty()) throw InputError("", "--solver", 0, "unknown integrator '" + a.solver + "' (cvode, arkode, rkg)");
+// Returns the warnings (--solver leaving the case's own integrator options unused).
+std::vector<std::string> applyOverrides(const RunArgs& a, RunCase& c) {
+  std::vector<std::string> warnings;
+  if (!a.solver.empty()) warnings = overrideSolverKind(c, a.solver, "--solver");
   const std::pair<const CLI::Option*, const std::string*> overrides[] = {
       {a.method_opt, &a.method}, {a.table_opt, &a.table}, {a.dt_opt, &a.dt}, {a.rtol_opt, &a.rtol},
       {a.breakpoints_opt, &a.breakpoints}};
@@ -51,14 +52,16 @@ void applyOverrides(const RunArgs& a, RunCase& c) {
     throw InputError(c.file, "solver.dt", 0, "the RKG path needs a step: solver.dt or --dt");
   c.options.accel = accelMethodOf(c);  // /config records the method the overridden run uses
   checkRunLimits(c);                   // --dt may raise the step count past the limit
+  return warnings;
 }
 
 int runCase(const RunArgs& a, int argc, char** argv) {
   try {
     if (a.output.empty() && !a.list_states) throw InputError("", "--output", 0, "required (the HDF5 run file)");
     RunCase c = readRunCase(a.case_file);
-    applyOverrides(a, c);
+    const std::vector<std::string> warnings = applyOverrides(a, c);
     RunSetup s = buildRun(c);
+    s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());
     printWarnings(std::cerr, "run", s);
     if (a.list_states) {
       printStateList(std::cout, *s.model);

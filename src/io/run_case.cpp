@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lvsim/io/case_schema.hpp"
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/input_limits.hpp"
 #include "lvsim/io/number.hpp"
@@ -21,41 +22,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ---------------- named choices (one table for parsing and for printing) ----------------
-
-// The enums of the model read here; the integrators' and the stop's are with their field lists
-// (sim/case_fields.hpp).
-const Names<NotchOption> kNotch{{"A", NotchOption::A}, {"B", NotchOption::B}, {"C", NotchOption::C}};
-// [stop] rule restates the one stop rule (solver.rule) from the model's side: clamp or events.
-const Names<bool> kStopClamp{{"event", false}, {"1967-clamp", true}};
+// The acceleration method follows from the solver choice (recorded in /config, never read).
 const Names<AccelMethod> kAccel{
     {"lu", AccelMethod::LU}, {"cascade-exact", AccelMethod::CascadeExact}, {"cascade-tables", AccelMethod::CascadeTables}};
 
-template <class E>
-E pick(const TomlSection& s, const std::string& key, const Names<E>& names, E fallback) {
-  if (!s.has(key)) return fallback;
-  const std::string v = s.string(key);
-  std::string list;
-  for (const auto& [n, e] : names) {
-    if (v == n) return e;
-    list += (list.empty() ? "" : ", ") + std::string(n);
-  }
-  s.fail(key, "unknown value '" + v + "' (" + list + ")");
-}
-
-std::string text(double v);  // shortest round-trip text (attributes section)
-std::string text(bool b);
-std::string text(const std::vector<double>& v);
-
-// ---------------- small readers ----------------
-
-bool flagOr(const TomlSection& s, const std::string& key, bool fallback) {
-  return s.has(key) ? s.boolean(key) : fallback;
-}
-
-double numberOr(const TomlSection& s, const std::string& key, double fallback) {
-  return s.has(key) ? s.number(key) : fallback;
-}
+std::string text(double v) { return fieldText(v); }
 
 // The file named by `key` must be a regular file. The non-throwing query: a name the system
 // rejects (too long, found by fuzzing) is this one-line error, not a filesystem_error.
@@ -65,151 +36,13 @@ void requireNamedFile(const TomlSection& s, const std::string& key, const fs::pa
     s.fail(key, "file not found: " + file.string() + (ec ? " (" + ec.message() + ")" : ""));
 }
 
-// A file named relative to the case file's directory; it must exist.
-std::string existingFile(const TomlSection& s, const std::string& key) {
-  const fs::path p = s.string(key);
-  const fs::path full = p.is_absolute() ? p : fs::path(s.file()).parent_path() / p;
-  requireNamedFile(s, key, full);
-  return full.string();
-}
-
 // The sub-table `key` of s, or an empty table when absent (all its defaults apply).
 TomlSection optionalSection(const TomlSection& s, const std::string& key) {
   static const toml::table empty;
   return s.has(key) ? s.section(key) : TomlSection(empty, s.file(), s.keyPath(key));
 }
 
-// ---------------- the field lists' visitors (sim/case_fields.hpp) ----------------
-
-Kind kindOfUnit(const char* unit) {  // the units a field list reads as {value, units}
-  const std::string u = unit;
-  if (u == "rad") return Kind::Angle;
-  if (u == "rad/s") return Kind::Frequency;
-  throw std::logic_error(std::string("case field list: no quantity kind for unit '") + unit + "'");
-}
-
-// Reads the listed fields of one section; an absent key keeps the struct's default. Each key read
-// is marked, so the section's finish() rejects every key no list names.
-class FieldReader {
- public:
-  explicit FieldReader(const TomlSection& s) : s_(s) {}
-  void number(const Field& f, double& x, Range r) const {
-    if (f.required || s_.has(f.key)) x = s_.number(f.key);
-    if (r == Range::positive && (f.required || s_.has(f.key)) && !(x > 0)) s_.fail(f.key, "must be > 0");
-    if (r == Range::nonNegative && x < 0) s_.fail(f.key, "must be >= 0");
-  }
-  void quantity(const Field& f, double& x) const {
-    if (s_.has(f.key)) x = s_.quantity(f.key, kindOfUnit(f.unit));
-  }
-  template <class I>
-  void integer(const Field& f, I& x, long lowest) const {
-    if (s_.has(f.key)) x = static_cast<I>(s_.integer(f.key, lowest, std::numeric_limits<int>::max()));
-  }
-  void flag(const Field& f, bool& x) const { x = flagOr(s_, f.key, x); }
-  template <class E>
-  void choice(const Field& f, E& x, const Names<E>& names) const { x = pick(s_, f.key, names, x); }
-  void text(const Field& f, std::string& x) const {
-    if (s_.has(f.key)) x = s_.string(f.key);
-  }
-  void tolerance(const Field& f, double& x, std::vector<double>& per_state) const {
-    if (!s_.isArray(f.key)) return number(f, x, Range::positive);
-    per_state = s_.numbers(f.key);
-    if (per_state.empty()) s_.fail(f.key, "empty array");
-    for (double a : per_state)
-      if (!(a > 0)) s_.fail(f.key, "every entry must be > 0");
-  }
-
- private:
-  const TomlSection& s_;
-};
-
-// Writes the listed fields as /config attributes "PREFIX.key" -> text.
-class AttributeWriter {
- public:
-  AttributeWriter(std::map<std::string, std::string>& a, std::string prefix) : a_(a), prefix_(std::move(prefix)) {}
-  void number(const Field& f, double x, Range) { put(f, lvsim::text(x)); }
-  void quantity(const Field& f, double x) { put(f, lvsim::text(x)); }
-  template <class I>
-  void integer(const Field& f, I x, long) { put(f, std::to_string(x)); }
-  void flag(const Field& f, bool x) { put(f, lvsim::text(x)); }
-  template <class E>
-  void choice(const Field& f, E x, const Names<E>& names) { put(f, nameOf(names, x)); }
-  void text(const Field& f, const std::string& x) { put(f, x); }
-  void tolerance(const Field& f, double x, const std::vector<double>& per_state) {
-    put(f, per_state.empty() ? lvsim::text(x) : lvsim::text(per_state));
-  }
-
- private:
-  void put(const Field& f, std::string v) { a_[prefix_ + f.key] = std::move(v); }
-  std::map<std::string, std::string>& a_;
-  std::string prefix_;
-};
-
-// Sets the one listed field named `key` from command-line text (an override), with the field's own
-// kind and range; errors name the option.
-class FieldOverride {
- public:
-  FieldOverride(std::string key, std::string value, std::string option)
-      : key_(std::move(key)), value_(std::move(value)), option_(std::move(option)) {}
-  void number(const Field& f, double& x, Range r) {
-    if (key_ != f.key) return;
-    found_ = true;
-    std::string why;  // the message below says what is wrong for every kind of bad text
-    const std::optional<double> v = parseDecimal(value_, &why);
-    const bool ok = v && withinMagnitude(*v) && (r != Range::positive || *v > 0) && (r != Range::nonNegative || *v >= 0);
-    if (!ok)
-      fail(std::string("must be finite") + (r == Range::positive ? " and > 0" : r == Range::nonNegative ? " and >= 0" : "") +
-           ", got " + value_);
-    x = *v;
-  }
-  template <class E>
-  void choice(const Field& f, E& x, const Names<E>& names) {
-    if (key_ != f.key) return;
-    found_ = true;
-    for (const auto& [n, e] : names)
-      if (value_ == n) {
-        x = e;
-        return;
-      }
-    fail("unknown value '" + value_ + "'");
-  }
-  void text(const Field& f, std::string& x) {
-    if (key_ != f.key) return;
-    found_ = true;
-    x = value_;
-  }
-  template <class... Rest>
-  void quantity(const Field&, Rest&&...) {}
-  template <class... Rest>
-  void integer(const Field&, Rest&&...) {}
-  template <class... Rest>
-  void flag(const Field&, Rest&&...) {}
-  template <class... Rest>
-  void tolerance(const Field&, Rest&&...) {}
-  bool found() const { return found_; }
-
- private:
-  [[noreturn]] void fail(const std::string& what) const { throw InputError("", option_, 0, what); }
-  std::string key_, value_, option_;
-  bool found_ = false;
-};
-
 // ---------------- [control] ----------------
-
-struct FilterKey {
-  const char* key;
-  double FilterConstants::*member;
-  bool frequency;
-};
-using FC = FilterConstants;
-const FilterKey kFilterKeys[] = {
-    {"zeta1", &FC::zeta1, false},   {"zeta2", &FC::zeta2, false},   {"zeta3", &FC::zeta3, false},
-    {"zeta4", &FC::zeta4, false},   {"zeta5", &FC::zeta5, false},   {"zeta6", &FC::zeta6, false},
-    {"zeta7", &FC::zeta7, false},   {"zeta8", &FC::zeta8, false},   {"omega1", &FC::omega1, true},
-    {"omega2", &FC::omega2, true},  {"omega3", &FC::omega3, true},  {"omega4", &FC::omega4, true},
-    {"omega5", &FC::omega5, true},  {"omega6", &FC::omega6, true},  {"omega7", &FC::omega7, true},
-    {"omega8", &FC::omega8, true},  {"omega9", &FC::omega9, true},  {"omega_r1", &FC::omega_r1, true},
-    {"omega_r2", &FC::omega_r2, true}, {"omega_a", &FC::omega_a, true}};
 
 // The constants each filter of B.37-B.46 uses (filters.hpp factories).
 std::vector<std::string> neededConstants(ControlOption option, NotchOption notch) {
@@ -231,8 +64,8 @@ std::vector<std::string> neededConstants(ControlOption option, NotchOption notch
 
 FilterConstants readFilters(const TomlSection& f, ControlOption option, NotchOption notch) {
   FilterConstants c;
-  for (const FilterKey& k : kFilterKeys)
-    if (f.has(k.key)) c.*k.member = k.frequency ? f.quantity(k.key, Kind::Frequency) : f.number(k.key);
+  const FieldReader r(f);
+  visitFilterFields(r, c);
   const std::string filters = option == ControlOption::One ? "F_N, F_rg, F_a" : "F_pg, F_rg, F_a";
   for (const std::string& k : neededConstants(option, notch))
     if (!f.has(k)) f.fail(k, "missing key (needed by " + filters + " of Option " +
@@ -241,48 +74,33 @@ FilterConstants readFilters(const TomlSection& f, ControlOption option, NotchOpt
   return c;
 }
 
-using GP = GainScheduleParams;
-struct GainKey {
-  const char* key;
-  double GP::*member;
-};
-const GainKey kGainKeys[] = {
-    {"a_o", &GP::a_o},   {"a_o1", &GP::a_o1}, {"m_1", &GP::m_1},   {"a_o2", &GP::a_o2}, {"a_o3", &GP::a_o3},
-    {"m_2", &GP::m_2},   {"a_o4", &GP::a_o4}, {"K_N", &GP::K_N},   {"K_N1", &GP::K_N1}, {"K_N2", &GP::K_N2},
-    {"a_1", &GP::a_1},   {"a_11", &GP::a_11}, {"a_12", &GP::a_12}, {"g_20", &GP::g_20}, {"m_3", &GP::m_3},
-    {"g_21", &GP::g_21}, {"g_22", &GP::g_22}, {"m_4", &GP::m_4},   {"g_3", &GP::g_3},   {"g_31", &GP::g_31},
-    {"g_32", &GP::g_32}, {"g_4", &GP::g_4},   {"g_41", &GP::g_41}, {"g_42", &GP::g_42}, {"a_2", &GP::a_2},
-    {"TGC1", &GP::TGC1}, {"TGC2", &GP::TGC2}, {"TGC3", &GP::TGC3}, {"TGC4", &GP::TGC4}, {"TGC5", &GP::TGC5},
-    {"TGC6", &GP::TGC6}, {"TGC7", &GP::TGC7}, {"TGC8", &GP::TGC8}, {"TGC9", &GP::TGC9}};
-
-GP readB4(const TomlSection& g) {
-  GP p;
-  for (const GainKey& k : kGainKeys)
-    if (g.has(k.key)) p.*k.member = g.number(k.key);
-  p.a2_equals_a0 = flagOr(g, "a2_equals_a0", false);
-  return p;
-}
-
 // Step gains (one switch_times list for a0, a1 and a switching K_N) mapped by stepSchedule.
-GP readSteps(const TomlSection& g) {
-  const std::vector<double> times = g.has("switch_times") ? g.numbers("switch_times") : std::vector<double>{};
-  const StepGain a0{times, g.numbers("a0")}, a1{times, g.numbers("a1")};
-  StepGain K_N{{}, {1.0}};
-  if (g.has("K_N")) K_N = g.isArray("K_N") ? StepGain{times, g.numbers("K_N")} : StepGain{{}, {g.number("K_N")}};
-  GP p = stepSchedule(a0, a1, K_N);
-  p.g_3 = numberOr(g, "g3", 0.0);
-  p.g_4 = numberOr(g, "g4", 0.0);
-  p.a_2 = numberOr(g, "a2", 0.0);
-  p.a2_equals_a0 = flagOr(g, "a2_equals_a0", false);
+GainScheduleParams stepParams(const StepGains& g) {
+  const StepGain a0{g.switch_times, g.a0}, a1{g.switch_times, g.a1};
+  const StepGain K_N = g.K_N_steps.empty() ? StepGain{{}, {g.K_N}} : StepGain{g.switch_times, g.K_N_steps};
+  GainScheduleParams p = stepSchedule(a0, a1, K_N);
+  p.g_3 = g.g3;
+  p.g_4 = g.g4;
+  p.a_2 = g.a2;
+  p.a2_equals_a0 = g.a2_equals_a0;
   return p;
 }
 
 GainSchedule readGains(const TomlSection& control) {
   const TomlSection g = control.section("gains");
-  const std::string form = g.string("form");
-  if (form != "steps" && form != "B.4") g.fail("form", "unknown value '" + form + "' (steps, B.4)");
+  const FieldReader r(g);
+  GainForm form = GainForm::steps;
+  visitGainFormField(r, form);
   try {
-    GainSchedule s(form == "steps" ? readSteps(g) : readB4(g));
+    GainScheduleParams p;
+    if (form == GainForm::steps) {
+      StepGains steps;
+      visitStepGainFields(r, steps);
+      p = stepParams(steps);
+    } else {
+      visitB4Fields(r, p);
+    }
+    GainSchedule s(p);
     g.finish();
     return s;
   } catch (const std::invalid_argument& e) {
@@ -298,15 +116,11 @@ GainSchedule readGains(const TomlSection& control) {
 
 ControlConfig readControl(const TomlSection& s) {
   ControlConfig c;
-  const long option = s.integer("option", 1, 2);
-  c.option = static_cast<ControlOption>(option);
+  const FieldReader r(s);
+  visitControlFields(r, c);
   if (c.option == ControlOption::Two && s.has("notch")) s.fail("notch", "F_N exists in Option 1 only");
-  c.notch = pick(s, "notch", kNotch, NotchOption::A);
   if (c.option == ControlOption::One && s.has("option2_printed_form"))
     s.fail("option2_printed_form", "applies to Option 2 only");
-  c.option2_printed_form = flagOr(s, "option2_printed_form", false);
-  c.use_integral = flagOr(s, "use_integral", false);
-  c.actuator = flagOr(s, "actuator", true);
   if (c.option2_printed_form && !c.actuator)
     s.fail("actuator", "the printed Option 2 form (g4 Y'') without the actuator is an algebraic loop");
   c.filters = readFilters(s.section("filters"), c.option, c.notch);
@@ -330,7 +144,8 @@ StopConfig readStop(const TomlSection& s, const RunCase& rc) {
   visitStopFields(r, c);
   if (!(c.beta_max > 0 && c.beta_max < M_PI / 2)) s.fail("beta_max", "must lie in (0, 90) deg");
   const bool clampRun = rc.solver == SolverKind::Rkg && c.rule == StopRule::clamp1967;
-  const bool clamp = pick(s, "rule", kStopClamp, clampRun);
+  bool clamp = clampRun;
+  visitStopRuleField(r, clamp);
   if (clamp && !clampRun)
     s.fail("rule", "\"1967-clamp\" is an RKG study mode: needs solver.kind = \"rkg\" and solver.rule = \"1967-clamp\"");
   if (!clamp && clampRun)
@@ -365,14 +180,14 @@ AeroTable2D readAeroCsv(const std::string& csv) {  // readCsvColumn: checked num
   return AeroTable2D(times, alphas, CN, XCP);
 }
 
-AeroConfig readAero(const TomlSection& s, RunCase& rc) {
-  AeroConfig c;
+void readAero(const TomlSection& s, RunCase& rc) {
   const FieldReader r(s);
-  visitAeroFields(r, c);
-  if (s.has("table")) {
-    rc.aero_table = existingFile(s, "table");
+  visitAeroSection(r, rc);
+  const AeroConfig& c = rc.aero;
+  if (!rc.aero_table.empty()) {
+    requireNamedFile(s, "table", rc.aero_table);
     try {
-      c.table = readAeroCsv(rc.aero_table);
+      rc.aero.table = readAeroCsv(rc.aero_table);
     } catch (const std::exception& e) {  // InputError from the CSV reader or AeroTable2D's checks
       s.fail("table", e.what());
     }
@@ -382,7 +197,6 @@ AeroConfig readAero(const TomlSection& s, RunCase& rc) {
   if (!(c.alpha_down > 0 && c.alpha_down < c.alpha_up))
     s.fail(s.has("alpha_down") ? "alpha_down" : "alpha_up", "need 0 < alpha_down < alpha_up (hysteresis)");
   s.finish();
-  return c;
 }
 
 // ---------------- [solver], [output] ----------------
@@ -456,9 +270,11 @@ void checkArkode(const TomlSection& s, const ArkodeOptions& o) {
 }
 
 void readSolver(const TomlSection& s, RunCase& rc) {
-  rc.solver = pick(s, "kind", solverKindNames(), SolverKind::Cvode);
-  rejectForeignKeys(s, rc.solver);
   const FieldReader r(s);
+  visitSolverKindField(r, rc);
+  rejectForeignKeys(s, rc.solver);
+  for (const std::string& k : integratorKeys(rc.solver))
+    if (s.has(k)) rc.integrator_keys.push_back(k);
   visitIntegratorFields(r, rc, rc.solver);
   if (rc.solver == SolverKind::Cvode) checkCvode(s, rc.cvode);
   if (rc.solver == SolverKind::Arkode) checkArkode(s, rc.arkode);
@@ -488,12 +304,9 @@ void readOutput(const TomlSection& s, RunCase& rc) {
 
 // ---------------- top level ----------------
 
-void readTimes(const TomlSection& root, RunCase& rc) {
-  rc.t0 = numberOr(root, "t0", 0.0);
-  if (rc.t0 < 0) root.fail("t0", "must be >= 0 (flight time)");
-  rc.t_final = numberOr(root, "t_final", 0.0);
-  if (root.has("t_final") && !(rc.t_final > rc.t0))
-    root.fail("t_final", "must be > t0 = " + text(rc.t0) + " s");
+// [t0, t_final] (each key's own range is its field's; the vehicle's nodes are checked with the vehicle).
+void checkTimes(const TomlSection& root, const RunCase& rc) {
+  if (root.has("t_final") && !(rc.t_final > rc.t0)) root.fail("t_final", "must be > t0 = " + text(rc.t0) + " s");
 }
 
 InitialState readInitial(const toml::table& doc, const TomlSection& root) {
@@ -504,41 +317,6 @@ InitialState readInitial(const toml::table& doc, const TomlSection& root) {
   return st;
 }
 
-// ---------------- attributes ----------------
-
-std::string text(double v) {
-  std::ostringstream os;
-  os.precision(15);
-  os << v;
-  if (std::stod(os.str()) != v && std::isfinite(v)) {  // 15 digits do not round-trip: use 17
-    os.str("");
-    os.precision(17);
-    os << v;
-  }
-  return os.str();
-}
-
-std::string text(bool b) { return b ? "true" : "false"; }
-
-std::string text(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + text(v[i]);
-  return s + "]";
-}
-
-void controlAttributes(const ControlConfig& c, std::map<std::string, std::string>& a) {
-  a["control.option"] = std::to_string(static_cast<int>(c.option));
-  a["control.notch"] = nameOf(kNotch, c.notch);
-  a["control.use_integral"] = text(c.use_integral);
-  a["control.option2_printed_form"] = text(c.option2_printed_form);
-  a["control.actuator"] = text(c.actuator);
-  for (const FilterKey& k : kFilterKeys)
-    a[std::string("control.filters.") + k.key] = text(c.filters.*k.member);
-  const GP& p = c.gains.params();
-  for (const GainKey& k : kGainKeys) a[std::string("control.gains.") + k.key] = text(p.*k.member);
-  a["control.gains.a2_equals_a0"] = text(p.a2_equals_a0);
-}
-
 }  // namespace
 
 RunCase readRunCase(const std::string& file) {
@@ -546,18 +324,18 @@ RunCase readRunCase(const std::string& file) {
   const TomlSection root(doc, file, "");
   RunCase rc;
   rc.file = file;
-  rc.vehicle = existingFile(root, "vehicle");
   const FieldReader top(root);
-  visitTopFields(top, rc);
-  readTimes(root, rc);
+  visitCaseTopFields(top, rc);
+  requireNamedFile(root, "vehicle", rc.vehicle);
+  checkTimes(root, rc);
   readSolver(optionalSection(root, "solver"), rc);  // first: [stop] and [output] depend on it
   rc.control = readControl(root.section("control"));
   rc.stop = readStop(optionalSection(root, "stop"), rc);
-  rc.aero = readAero(optionalSection(root, "aero"), rc);
+  readAero(optionalSection(root, "aero"), rc);
   if (root.has("wind")) {
-    root.section("wind");  // marks the key, checks it is a table
+    const TomlSection wind = root.section("wind");  // marks the key, checks it is a table
     rc.wind = parseWindCase(*doc.get("wind")->as_table(), file);
-    if (rc.wind.kind != "none") requireNamedFile(optionalSection(root, "wind"), "profile", rc.wind.profile_file);
+    if (rc.wind.kind != "none") requireNamedFile(wind, "profile", rc.wind.profile_file);
   }
   rc.initial = readInitial(doc, root);
   readOutput(optionalSection(root, "output"), rc);
@@ -605,31 +383,37 @@ void checkRunLimits(const RunCase& c) {
           "dt_out = " + formatNumber(c.driver.dt_out, 6) + " s: the sample count");
 }
 
+std::vector<std::string> overrideSolverKind(RunCase& c, const std::string& name, const std::string& option) {
+  const SolverKind file_kind = c.solver;
+  bool known = false;
+  std::string list;
+  for (const auto& [n, k] : solverKindNames()) {
+    if (name == n) c.solver = k, known = true;
+    list += (list.empty() ? "" : ", ") + std::string(n);
+  }
+  if (!known) throw InputError("", option, 0, "unknown integrator '" + name + "' (" + list + ")");
+  if (c.solver == file_kind || c.integrator_keys.empty()) return {};
+  std::string keys;
+  for (const std::string& k : c.integrator_keys) keys += (keys.empty() ? "solver." : ", solver.") + k;
+  return {c.file + ": " + keys + ": " + nameOf(solverKindNames(), file_kind) + " options, not used by " + option + " " + name};
+}
+
 std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   std::map<std::string, std::string> a;
   a["case.file"] = c.file;
-  a["vehicle"] = c.vehicle;
-  AttributeWriter top(a, "");
-  visitTopFields(top, c);
-  a["t0"] = text(c.t0);
-  a["t_final"] = text(c.t_final);
-  controlAttributes(c.control, a);
-  AttributeWriter stop(a, "stop."), solver(a, "solver."), output(a, "output.");
+  AttributeWriter top(a, ""), control(a, "control."), filters(a, "control.filters."), gains(a, "control.gains."),
+      stop(a, "stop."), aero(a, "aero."), wind(a, "wind."), solver(a, "solver."), output(a, "output.");
+  visitCaseTopFields(top, c);
+  visitControlFields(control, c.control);
+  visitFilterFields(filters, c.control.filters);
+  visitB4Fields(gains, c.control.gains.params());  // the steps form as stepSchedule mapped it
   visitStopFields(stop, c.stop);
-  a["stop.rule"] = nameOf(kStopClamp, c.stop.rule == StopRule::clamp1967);
-  AttributeWriter aero(a, "aero.");
-  visitAeroFields(aero, c.aero);
-  a["aero.table"] = c.aero_table;
-  a["wind.kind"] = c.wind.kind;
-  a["wind.profile"] = c.wind.profile_file;
-  a["wind.envelope"] = c.wind.envelope;
-  a["wind.trigger"] = toString(c.wind.trigger);
-  a["wind.h_ref"] = text(c.wind.h_ref);
-  a["wind.plane"] = toString(c.wind.plane);
-  a["wind.azimuth_deg"] = text(c.wind.azimuth_deg);
-  a["wind.sign"] = text(c.wind.sign);
+  const bool clamp = c.stop.rule == StopRule::clamp1967;
+  visitStopRuleField(stop, clamp);
+  visitAeroSection(aero, c);
+  visitWindFields(wind, c.wind);
   for (const auto& [name, v] : c.initial.values) a["initial." + name] = text(v);
-  a["solver.kind"] = nameOf(solverKindNames(), c.solver);
+  visitSolverKindField(solver, c);
   a["solver.accel"] = nameOf(kAccel, c.options.accel);
   a["solver.integrator"] = integratorName(c);
   visitSolverCommonFields(solver, c);

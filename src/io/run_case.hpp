@@ -16,7 +16,10 @@ struct RunCase : SimCase {
   std::string file;        // the case file itself
   std::string vehicle;     // vehicle TOML, resolved against the case file's directory
   std::string aero_table;  // C_N(t, alpha), x_cp(t, alpha) CSV, resolved ("" = none)
-  WindCase wind;           // kind "none" = calm
+  WindCase wind;           // kind none = calm
+  // The [solver] keys the case file sets for its own integrator (solver.kind's): an override of the
+  // integrator leaves them unused and says so (overrideSolverKind).
+  std::vector<std::string> integrator_keys;
 };
 
 // Throws InputError (file:line: key: what) on any malformed, missing, unknown or inconsistent key.
@@ -29,6 +32,11 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c);
 // An override of the [solver] key `key` (the command line's `option`) that c's integrator does not
 // read is an error, as the key itself in the case file is: throws InputError naming the option.
 void requireSolverKey(const RunCase& c, const std::string& key, const std::string& option);
+// A command-line override of the integrator (`option`, e.g. --solver): `name` is a solver.kind name
+// (unknown: InputError naming the option). Returns the warning (one line naming the case file and
+// its keys) when the case file's own integrator options are thereby not used; none otherwise. The
+// caller shows it and records it with the run (RunSetup::warnings).
+std::vector<std::string> overrideSolverKind(RunCase& c, const std::string& name, const std::string& option);
 // A command-line override of the [solver] key `key` of c's integrator, given as text: the key's
 // field list entry (sim/case_fields.hpp) gives its kind and range (a NaN, an out-of-range number
 // or an unknown name is an error naming `option`). Rules between keys are the caller's.

@@ -69,10 +69,22 @@ void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>
   prov["placeholders"] = lines;
 }
 
+namespace {
+
+// The set-up's warnings (one line each, as stderr showed them) into the root attribute `warnings`.
+void addWarnings(const RunSetup& s, ProvenanceAttrs& prov) {
+  std::string lines;
+  for (const std::string& w : s.warnings) lines += (lines.empty() ? "" : "\n") + w;
+  prov["warnings"] = lines;
+}
+
+}  // namespace
+
 void writeRunFile(const std::string& path, const RunSetup& s, const RunOutcome& run, ProvenanceAttrs prov) {
   std::map<std::string, std::string> config = runCaseAttributes(s.run_case);
   config["solver.integrator"] = run.status.integrator;  // a caller's own integrator replaces the case's
   addResolvedAttributes(s, config, prov);
+  addWarnings(s, prov);
   writeRunH5(path, run.record, run.solution.stats, run.status, config, prov);
 }
 

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <set>
 
+#include "lvsim/io/case_schema.hpp"
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/input_limits.hpp"
 #include "lvsim/io/number.hpp"
@@ -349,35 +350,23 @@ ReferenceTrajectory readTrajectoryCsv(const std::string& path, Interp interp) {
   }
 }
 
+const Names<std::string>& windKindTexts() {
+  static const Names<std::string> n = [] {
+    Names<std::string> v;
+    for (const auto& [name, kind] : windKindNames()) v.emplace_back(name, name);
+    return v;
+  }();
+  return n;
+}
+
 WindCase parseWindCase(const toml::table& wind, const std::string& case_file) {
-  TomlReader r(case_file);
-  r.allowOnly(wind, "wind.", {"kind", "profile", "envelope", "trigger", "h_ref_km", "plane", "azimuth_deg", "sign"});
+  const TomlSection s(wind, case_file, "wind");
   WindCase c;
-  auto choice = [&](const char* key, auto parse, auto& out) {
-    if (const toml::node* n = wind.get(key)) {
-      try {
-        out = parse(r.string(wind, key, std::string("wind.") + key));
-      } catch (const std::invalid_argument& e) {
-        throw InputError(case_file, std::string("wind.") + key, lineOf(*n), e.what());
-      }
-    }
-  };
-  r.string(wind, "kind", "wind.kind");  // required
-  choice("kind", [](const std::string& k) { return toString(parseWindKind(k)); }, c.kind);
-  if (c.kind == "none") return c;
-  const std::filesystem::path prof = r.string(wind, "profile", "wind.profile");
-  c.profile_file = (prof.is_absolute() ? prof : std::filesystem::path(case_file).parent_path() / prof).string();
-  choice("trigger", parseWindTrigger, c.trigger);
-  choice("plane", parseWindPlane, c.plane);
-  if (wind.get("envelope")) c.envelope = r.string(wind, "envelope", "wind.envelope");
-  if (wind.get("h_ref_km")) c.h_ref = 1000.0 * r.number(wind, "h_ref_km", "wind.h_ref_km");
-  if (wind.get("azimuth_deg")) c.azimuth_deg = r.number(wind, "azimuth_deg", "wind.azimuth_deg");
-  if (wind.get("sign")) {
-    c.sign = r.number(wind, "sign", "wind.sign");
-    if (c.sign != 1.0 && c.sign != -1.0) throw InputError(case_file, "wind.sign", lineOf(*wind.get("sign")), "must be 1 or -1");
-  }
-  if (c.kind == "measured" && !std::isfinite(c.azimuth_deg))
-    throw InputError(case_file, "wind.azimuth_deg", lineOf(wind), "required for a measured profile");
+  const FieldReader r(s);
+  visitWindFields(r, c);
+  if (c.kind == "measured" && !std::isfinite(c.azimuth_deg)) s.fail("azimuth_deg", "required for a measured profile");
+  if (c.kind != "none" && c.profile_file.empty()) s.string("profile");  // "missing key"
+  s.finish();
   return c;
 }
 

@@ -10,6 +10,7 @@
 
 #include "lvsim/model/provenance.hpp"
 #include "lvsim/model/wind.hpp"
+#include "lvsim/sim/case_fields.hpp"
 
 namespace lvsim {
 
@@ -42,13 +43,34 @@ ReferenceTrajectory readTrajectoryCsv(const std::string& path, Interp interp = I
 // One wind case (the [wind] table of a case file, or the `lvsim wind` options): the data file's
 // name and the placement (model/wind.hpp).
 struct WindCase : WindPlacement {
-  std::string kind = "none";  // parseWindKind's names: none, synthetic, reversed_shear, measured
-  std::string profile_file;   // TOML data file (synthetic, reversed_shear) or CSV (measured)
+  std::string kind = "none";  // a name of windKindNames()
+  std::string profile_file;  // TOML data file (synthetic, reversed_shear) or CSV (measured)
   std::string envelope = "annual";
 };
 
-// Keys: kind, profile (path relative to the case file's directory), envelope, trigger, h_ref_km, plane,
-// azimuth_deg, sign. Unknown keys are errors.
+// The kind's names as the text WindCase holds (from the model's one table, windKindNames()).
+const Names<std::string>& windKindTexts();
+
+// The [wind] field list (sim/case_fields.hpp): reader, /config and docs table. The reader checks
+// that a measured profile has its azimuth and, with the case, that the profile file exists.
+template <class V, class Wind>  // Wind: WindCase, const or not
+void visitWindFields(V& v, Wind& w) {
+  v.choice({"kind", "1", "the profile (none: calm)", true}, w.kind, windKindTexts(), kWindKindNoun);
+  v.path({"profile", "1", "data file: TOML (synthetic, reversed_shear; docs/wind.md) or CSV (measured); must exist",
+          false, "none (required unless kind = none)"},
+         w.profile_file);
+  v.text({"envelope", "1", "envelope of the synthetic data file ([envelope.NAME])"}, w.envelope);
+  v.choice({"trigger", "1", "flight event that places the synthetic profile's reference altitude"}, w.trigger,
+           windTriggerNames(), kWindTriggerNoun);
+  v.scaled({"h_ref_km", "km", "reference altitude; given: overrides the trigger"}, w.h_ref, 1000.0, Range::any);
+  v.choice({"plane", "1", "the plane of the wind component"}, w.plane, windPlaneNames(), kWindPlaneNoun);
+  v.number({"azimuth_deg", "deg", "flight azimuth (required for a measured profile)"}, w.azimuth_deg, Range::any);
+  v.number({"sign", "1", "sign of the in-plane component (+1: tailwind in pitch, toward the right in yaw)"}, w.sign,
+           Range::sign);
+}
+
+// Reads the [wind] table by visitWindFields (profile resolved against the case file's directory, not
+// checked here). Unknown keys are errors.
 WindCase parseWindCase(const toml::table& wind, const std::string& case_file);
 
 // The case with its data file read (the profile CSV, or the synthetic data file with its envelope),

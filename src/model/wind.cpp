@@ -402,20 +402,7 @@ Table1D WindExcitation::alphaWTable(const std::vector<double>& times) const {
 namespace {
 
 template <class E>
-using Names = std::vector<std::pair<const char*, E>>;
-const Names<WindKind> kKinds{{"none", WindKind::None},
-                             {"synthetic", WindKind::Synthetic},
-                             {"reversed_shear", WindKind::ReversedShear},
-                             {"measured", WindKind::Measured}};
-const Names<WindTrigger> kTriggers{{"mach1", WindTrigger::Mach1},
-                                   {"max_qalpha", WindTrigger::MaxQAlpha},
-                                   {"max_q", WindTrigger::MaxQ},
-                                   {"max_qdot", WindTrigger::MaxQdot},
-                                   {"mach2", WindTrigger::Mach2}};
-const Names<WindPlane> kPlanes{{"pitch", WindPlane::Pitch}, {"yaw", WindPlane::Yaw}};
-
-template <class E>
-E parseName(const Names<E>& names, const std::string& s, const char* what) {
+E parseName(const WindNames<E>& names, const std::string& s, const char* what) {
   std::string list;
   for (const auto& [n, e] : names) {
     if (s == n) return e;
@@ -425,7 +412,7 @@ E parseName(const Names<E>& names, const std::string& s, const char* what) {
 }
 
 template <class E>
-std::string nameOf(const Names<E>& names, E e) {
+std::string nameOf(const WindNames<E>& names, E e) {
   for (const auto& [n, v] : names)
     if (v == e) return n;
   return "?";
@@ -433,12 +420,32 @@ std::string nameOf(const Names<E>& names, E e) {
 
 }  // namespace
 
-WindKind parseWindKind(const std::string& s) { return parseName(kKinds, s, "kind"); }
-WindTrigger parseWindTrigger(const std::string& s) { return parseName(kTriggers, s, "wind trigger"); }
-WindPlane parseWindPlane(const std::string& s) { return parseName(kPlanes, s, "wind plane"); }
-std::string toString(WindKind k) { return nameOf(kKinds, k); }
-std::string toString(WindTrigger t) { return nameOf(kTriggers, t); }
-std::string toString(WindPlane p) { return nameOf(kPlanes, p); }
+const WindNames<WindKind>& windKindNames() {
+  static const WindNames<WindKind> n{{"none", WindKind::None},
+                                     {"synthetic", WindKind::Synthetic},
+                                     {"reversed_shear", WindKind::ReversedShear},
+                                     {"measured", WindKind::Measured}};
+  return n;
+}
+const WindNames<WindTrigger>& windTriggerNames() {
+  static const WindNames<WindTrigger> n{{"mach1", WindTrigger::Mach1},
+                                        {"max_qalpha", WindTrigger::MaxQAlpha},
+                                        {"max_q", WindTrigger::MaxQ},
+                                        {"max_qdot", WindTrigger::MaxQdot},
+                                        {"mach2", WindTrigger::Mach2}};
+  return n;
+}
+const WindNames<WindPlane>& windPlaneNames() {
+  static const WindNames<WindPlane> n{{"pitch", WindPlane::Pitch}, {"yaw", WindPlane::Yaw}};
+  return n;
+}
+
+WindKind parseWindKind(const std::string& s) { return parseName(windKindNames(), s, kWindKindNoun); }
+WindTrigger parseWindTrigger(const std::string& s) { return parseName(windTriggerNames(), s, kWindTriggerNoun); }
+WindPlane parseWindPlane(const std::string& s) { return parseName(windPlaneNames(), s, kWindPlaneNoun); }
+std::string toString(WindKind k) { return nameOf(windKindNames(), k); }
+std::string toString(WindTrigger t) { return nameOf(windTriggerNames(), t); }
+std::string toString(WindPlane p) { return nameOf(windPlaneNames(), p); }
 
 WindSetup buildWindSetup(const WindSpec& c, const ReferenceTrajectory* traj) {
   WindSetup s;

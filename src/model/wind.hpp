@@ -6,6 +6,7 @@
 // Conventions and formulas: docs/wind.md.
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lvsim/model/table.hpp"
@@ -163,8 +164,17 @@ class WindExcitation {
 
 enum class WindKind { None, Synthetic, ReversedShear, Measured };
 
-// Names as case files and `lvsim wind` spell them (one table each for parsing and printing); the
-// parsers throw std::invalid_argument listing the names.
+// Names as case files and `lvsim wind` spell them (one table each for parsing, printing and the
+// case's field list, io/wind_io.hpp); the parsers throw std::invalid_argument "unknown NOUN 'x'
+// (names)", NOUN being the kWind*Noun below.
+template <class E>
+using WindNames = std::vector<std::pair<const char*, E>>;
+const WindNames<WindKind>& windKindNames();
+const WindNames<WindTrigger>& windTriggerNames();
+const WindNames<WindPlane>& windPlaneNames();
+inline constexpr const char* kWindKindNoun = "kind";
+inline constexpr const char* kWindTriggerNoun = "wind trigger";
+inline constexpr const char* kWindPlaneNoun = "wind plane";
 WindKind parseWindKind(const std::string& s);        // none, synthetic, reversed_shear, measured
 WindTrigger parseWindTrigger(const std::string& s);  // mach1, max_qalpha, max_q, max_qdot, mach2
 WindPlane parseWindPlane(const std::string& s);      // pitch, yaw

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "lvsim/io/case_schema.hpp"
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/run_case.hpp"
 #include "lvsim/sim/case_fields.hpp"
@@ -261,5 +262,95 @@ TEST(RunCase, DocsNameEveryFieldListKey) {
     const std::string t = text(table);
     EXPECT_GE(keys.size(), 2u) << table;
     for (const std::string& k : keys) EXPECT_NE(t.find("`" + k + "`"), std::string::npos) << table << "." << k;
+  }
+}
+
+// docs/case-format.md holds every table the field lists generate (caseKeyTables, `lvsim case-keys`)
+// exactly, between its marker lines, and no block of a table that does not exist: a key added to a
+// list and not to the docs, or a doc edited by hand, fails here (scripts/update_case_docs.py fixes it).
+TEST(RunCase, DocsTablesAreGenerated) {
+  std::ifstream in(kSrc + "/docs/case-format.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string fix = " (run /usr/bin/python3 scripts/update_case_docs.py)";
+  std::size_t blocks = 0;
+  for (std::size_t at = 0; (at = doc.find("\n<!-- case-keys ", at)) != std::string::npos; ++at) ++blocks;
+  const std::vector<KeyTable> tables = caseKeyTables();
+  EXPECT_EQ(blocks, tables.size()) << "a marker block names no table" << fix;
+  for (const KeyTable& t : tables) {
+    const std::string begin = keyTableBegin(t.id) + "\n";
+    const std::size_t b = doc.find(begin);
+    ASSERT_NE(b, std::string::npos) << t.id << ": no block in docs/case-format.md" << fix;
+    const std::size_t e = doc.find(kKeyTableEnd, b);
+    ASSERT_NE(e, std::string::npos) << t.id;
+    EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), t.markdown) << t.id << fix;
+  }
+}
+
+// /config names every key of every field list under its section (the writer and the reader run the
+// same lists), with the case file's values.
+TEST(RunCase, ConfigRecordsEveryListedKey) {
+  const RunCase c = readRunCase(kSrc + "/tests/data/case_small.toml");
+  const std::map<std::string, std::string> a = runCaseAttributes(c);
+  KeyCollector top, control, filters, b4, stop, aero, wind, solver, output;
+  visitCaseTopFields(top, c);
+  visitControlFields(control, c.control);
+  visitFilterFields(filters, c.control.filters);
+  visitB4Fields(b4, c.control.gains.params());
+  visitStopFields(stop, c.stop);
+  visitAeroSection(aero, c);
+  visitWindFields(wind, c.wind);
+  visitSolverKindField(solver, c);
+  visitSolverCommonFields(solver, c);
+  visitIntegratorFields(solver, c, c.solver);
+  visitOutputFields(output, c);
+  for (const auto& [prefix, keys] :
+       {std::pair{"", top.keys}, {"control.", control.keys}, {"control.filters.", filters.keys},
+        {"control.gains.", b4.keys}, {"stop.", stop.keys}, {"aero.", aero.keys}, {"wind.", wind.keys},
+        {"solver.", solver.keys}, {"output.", output.keys}})
+    for (const std::string& k : keys) EXPECT_EQ(a.count(prefix + k), 1u) << prefix << k;
+  EXPECT_EQ(a.at("control.option"), "1");
+  EXPECT_EQ(a.at("control.gains.a_o"), "0.9");  // steps a0[0], mapped by stepSchedule
+  EXPECT_NEAR(std::stod(a.at("control.filters.omega_a")), 8.0 * 2 * M_PI, 1e-12);  // 8 Hz in rad/s
+  EXPECT_EQ(a.at("wind.kind"), "none");
+  EXPECT_EQ(a.at("wind.h_ref_km"), "nan");
+  EXPECT_EQ(a.at("solver.rtol"), "1e-06");
+}
+
+// [wind] through its field list: h_ref_km in km is held in m; sign is 1 or -1; unknown names are
+// named with the model's noun.
+TEST(RunCase, WindFieldList) {
+  TempCase tc("wind_fields");
+  tc.write("w.csv", "altitude[m],speed[m/s],direction[deg]\n0,0,0\n1000,10,90\n");
+  const std::string base = "[control]\noption = 1\n[control.gains]\nform = \"steps\"\na0 = [1.0]\na1 = [0.5]\n" + kFilters;
+  const RunCase c = readRunCase(
+      tc.caseFile(base + "[wind]\nkind = \"measured\"\nprofile = \"w.csv\"\nazimuth_deg = 72.0\nh_ref_km = 11.5\nsign = -1\n"));
+  EXPECT_EQ(c.wind.kind, "measured");
+  EXPECT_DOUBLE_EQ(c.wind.h_ref, 11500.0);
+  EXPECT_EQ(c.wind.sign, -1.0);
+  EXPECT_EQ(runCaseAttributes(c).at("wind.h_ref_km"), "11.5");
+  const std::string bad = readMessage(tc.caseFile(base + "[wind]\nkind = \"measured\"\nprofile = \"w.csv\"\nazimuth_deg = 72.0\nsign = 2\n"));
+  EXPECT_NE(bad.find("wind.sign: must be 1 or -1"), std::string::npos) << bad;
+  const std::string plane = readMessage(tc.caseFile(base + "[wind]\nkind = \"measured\"\nprofile = \"w.csv\"\nplane = \"roll\"\n"));
+  EXPECT_NE(plane.find("wind.plane: unknown wind plane 'roll' (pitch, yaw)"), std::string::npos) << plane;
+}
+
+// --solver (overrideSolverKind): the case file's own integrator options, unused by another
+// integrator, are named in one warning line; the same integrator, or a case without such keys, has
+// none; an unknown name is an error naming the option.
+TEST(RunCase, SolverOverrideNamesUnusedOptions) {
+  RunCase c = readRunCase(kSrc + "/tests/data/case_small.toml");
+  EXPECT_EQ(c.integrator_keys, (std::vector<std::string>{"atol", "rtol"}));
+  RunCase same = c;
+  EXPECT_TRUE(overrideSolverKind(same, "cvode", "--solver").empty());
+  const std::vector<std::string> w = overrideSolverKind(c, "rkg", "--solver");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(c.solver, SolverKind::Rkg);
+  EXPECT_NE(w[0].find("case_small.toml: solver.atol, solver.rtol: cvode options, not used by --solver rkg"), std::string::npos)
+      << w[0];
+  try {
+    overrideSolverKind(c, "lsoda", "--solver");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--solver: unknown integrator 'lsoda' (cvode, arkode, rkg)");
   }
 }
