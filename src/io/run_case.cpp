@@ -392,6 +392,8 @@ std::vector<std::string> overrideSolverKind(RunCase& c, const std::string& name,
     list += (list.empty() ? "" : ", ") + std::string(n);
   }
   if (!known) throw InputError("", option, 0, "unknown integrator '" + name + "' (" + list + ")");
+  if (c.solver != SolverKind::Rkg && c.stop.rule == StopRule::clamp1967)  // the model would clamp nowhere
+    throw InputError("", option, 0, name + ", but the case's solver.rule = \"1967-clamp\" is an RKG study mode");
   if (c.solver == file_kind || c.integrator_keys.empty()) return {};
   std::string keys;
   for (const std::string& k : c.integrator_keys) keys += (keys.empty() ? "solver." : ", solver.") + k;

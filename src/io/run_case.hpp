@@ -33,7 +33,8 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c);
 // read is an error, as the key itself in the case file is: throws InputError naming the option.
 void requireSolverKey(const RunCase& c, const std::string& key, const std::string& option);
 // A command-line override of the integrator (`option`, e.g. --solver): `name` is a solver.kind name
-// (unknown: InputError naming the option). Returns the warning (one line naming the case file and
+// (unknown: InputError naming the option; so is leaving RKG on a 1967-clamp case, whose clamp only
+// RKG applies). Returns the warning (one line naming the case file and
 // its keys) when the case file's own integrator options are thereby not used; none otherwise. The
 // caller shows it and records it with the run (RunSetup::warnings).
 std::vector<std::string> overrideSolverKind(RunCase& c, const std::string& name, const std::string& option);

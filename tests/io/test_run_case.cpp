@@ -354,3 +354,18 @@ TEST(RunCase, SolverOverrideNamesUnusedOptions) {
     EXPECT_STREQ(e.what(), "--solver: unknown integrator 'lsoda' (cvode, arkode, rkg)");
   }
 }
+
+// --solver away from RKG on a 1967-clamp case is an error: the clamp acts in RKG's post-step hook
+// only, so another integrator would run without the stop.
+TEST(RunCase, SolverOverrideRefusesClampOffRkg) {
+  TempCase tc("clamp_override");
+  RunCase c = readRunCase(tc.caseFile("[control]\noption = 1\n[control.gains]\nform = \"steps\"\na0 = [1.0]\na1 = [0.5]\n" +
+                                      kFilters + "[solver]\nkind = \"rkg\"\ndt = 0.001\nrule = \"1967-clamp\"\n"));
+  EXPECT_TRUE(overrideSolverKind(c, "rkg", "--solver").empty());
+  try {
+    overrideSolverKind(c, "cvode", "--solver");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--solver: cvode, but the case's solver.rule = \"1967-clamp\" is an RKG study mode");
+  }
+}
