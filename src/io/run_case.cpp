@@ -443,7 +443,18 @@ WindAngleSource windAngleSource(const RunCase& c, WindSetup* resolved) {
   };
 }
 
+namespace {
+
+// A case read without t_final (a study file may supply it) cannot be run as it is.
+void requireSpan(const RunCase& c) {
+  if (!(c.t_final > c.t0))
+    throw InputError(c.file, "t_final", 0, "missing or not > t0 = " + formatNumber(c.t0, 10) + " s: a run needs an end time");
+}
+
+}  // namespace
+
 DataProgramResult runCaseDataProgram(const RunCase& c) {
+  requireSpan(c);
   const VehicleDescription v = readVehicleToml(c.vehicle);  // readRunCase resolved it against the case file
   if (c.t0 < v.nodes.front() || c.t_final > v.nodes.back())
     throw InputError(c.file, c.t0 < v.nodes.front() ? "t0" : "t_final", 0,
@@ -459,6 +470,7 @@ DataProgramResult runCaseDataProgram(const RunCase& c) {
 Problem buildCaseProblem(const RunCase& c) { return buildCaseProblem(c, runCaseDataProgram(c)); }
 
 Problem buildCaseProblem(const RunCase& c, DataProgramResult data, WindSetup* resolved) {
+  requireSpan(c);
   try {
     return buildProblem(c, std::move(data), windAngleSource(c, resolved));
   } catch (const CaseError& e) {
