@@ -606,6 +606,11 @@ void ClosedLoopVehicle::contact(double t, Eigen::VectorXd& y, int s, EventRecord
 }
 
 void ClosedLoopVehicle::release(double t, Eigen::VectorXd& y, EventRecord& ev) {
+  // The stuck mode holds beta = s beta_max, beta' = 0 exactly; a root state from a dense output can
+  // miss them by rounding (ARKODE's Lagrange interpolant: its weights sum to 1 only to rounding),
+  // which checkModeExit would then read as a new contact (a spurious graze at the release).
+  y(kBeta) = stopSide(gimbal_) * stop_.beta_max;
+  y(kDof + kBeta) = 0.0;
   ev.detail = freeGimbalAcceleration(t, y.data(), stopSide(gimbal_));
   gimbal_ = GimbalMode::Free;
   ev.kind = "release";
