@@ -51,7 +51,6 @@ void applyOverrides(const RunArgs& a, RunCase& c) {
     throw InputError(c.file, "solver.dt", 0, "the RKG path needs a step: solver.dt or --dt");
   c.options.accel = accelMethodOf(c);  // /config records the method the overridden run uses
   checkRunLimits(c);                   // --dt may raise the step count past the limit
-  checkRefineRoots(c);                 // --solver rkg has no root finder
 }
 
 int runCase(const RunArgs& a, int argc, char** argv) {

@@ -483,7 +483,6 @@ void readOutput(const TomlSection& s, RunCase& rc) {
     if (r.output_dt > 0 && (m < 1 || std::abs(m * r.dt - r.output_dt) > 1e-9 * r.output_dt))
       s.fail("dt_out", "must be a multiple of solver.dt (" + text(r.dt) + " s) with the RKG solver");
   }
-  checkRefineRoots(rc);
   s.finish();
 }
 
@@ -581,12 +580,6 @@ void overrideSolverKey(RunCase& c, const std::string& key, const std::string& va
   visitIntegratorFields(o, c, c.solver);
   if (!o.found()) throw std::logic_error("overrideSolverKey: '" + key + "' is no overridable [solver] field");
   if (key == "rule") setStopRule(c, c.rkg.rule);
-}
-
-void checkRefineRoots(const RunCase& c) {
-  if (c.driver.refine_roots && c.solver == SolverKind::Rkg)
-    throw InputError(c.file, "output.refine_roots", 0,
-                     "needs a root-finding integrator (cvode, arkode); rkg locates the stop by solver.rule");
 }
 
 AccelMethod accelMethodOf(const RunCase& c) {

@@ -39,9 +39,6 @@ AccelMethod accelMethodOf(const RunCase& c);
 // Resource limits (io/input_limits.hpp): RKG step count and output samples. Throws InputError
 // naming the key; readRunCase calls it, and the command line again after its overrides.
 void checkRunLimits(const RunCase& c);
-// output.refine_roots needs a root-finding integrator: with rkg it is an error naming the key
-// (readRunCase calls it, and the command line again after --solver).
-void checkRefineRoots(const RunCase& c);
 // The case's [wind] as the simulation layer's wind-angle source (empty for calm). Its errors are
 // InputError naming the case file and the wind key; `resolved`, if given, receives the profile
 // set-up the source built (trigger time and altitude, placeholder flag).

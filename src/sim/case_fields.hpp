@@ -180,8 +180,6 @@ void visitOutputFields(V& v, Case& c) {
             d.chatter_max_events, 1);
   v.number({"chatter_window", "s", "chattering guard window"}, d.chatter_window, Range::positive);
   v.integer({"max_switches_per_instant", "1", "mode switches allowed at one time"}, d.max_switches_per_instant, 1);
-  v.flag({"refine_roots", "1", "refine located roots on the dense output to adjacent doubles (cvode, arkode)"},
-         d.refine_roots);
   v.number({"eigen_dt", "s", "> 0: Jacobian eigenvalues every eigen_dt in /diagnostics"}, c.eigen_dt,
            Range::nonNegative);
 }

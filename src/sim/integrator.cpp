@@ -38,7 +38,6 @@ class RkgAlgorithm : public Integrator {
   std::string name() const override { return "rkg"; }
   Solution solve(HybridOde& m, const Eigen::VectorXd& y0, const DriverOptions& d, Observer* obs) override {
     validateDriver(d);
-    if (d.refine_roots) throw std::invalid_argument("driver options: refine_roots needs a root finder (RKG has none)");
     RkgOptions o = o_;
     o.t_end = d.t_final;
     o.output_dt = d.sample_steps ? 0.0 : d.dt_out;  // 0: a sample every step

@@ -101,7 +101,6 @@ class Run {
                const Eigen::VectorXd& y_post);
   void record(const EventRecord& ev);
   bool handleRoot(double t, const Eigen::VectorXd& y_root);
-  double refineRoot(double t, int witness, int direction, Eigen::VectorXd& y);
   void atStopTime(double t, const Eigen::VectorXd& y_stop);
   bool rhsJumps(double t, const Eigen::VectorXd& y);
   void restart(double t, const Eigen::VectorXd& y);
@@ -121,7 +120,6 @@ class Run {
   EventCore core_;
   bool segment_open_ = false, done_ = false;
   long last_nst_ = 0;
-  long refine_evals_ = 0;  // witness evaluations of refineRoot in this segment
   double t_cur_ = 0, t_last_sample_ = -std::numeric_limits<double>::infinity();
   Eigen::VectorXd y_cur_;
   HybridResult res_;
@@ -209,48 +207,21 @@ void Run::publish(double t, const Eigen::VectorXd& y_pre, int mode_pre, const st
   emit(t, y_post, model_.mode(), true);
 }
 
-bool Run::handleRoot(double t_root, const Eigen::VectorXd& y_root) {
+bool Run::handleRoot(double t, const Eigen::VectorXd& y_root) {
+  emitGridBefore(t);
   const std::vector<int> found = integ_->rootsFound();
   const int mode_before = model_.mode();
   for (int i = 0; i < static_cast<int>(found.size()); ++i) {
     if (found[i] == 0) continue;
-    Eigen::VectorXd y_pre = y_root;
-    const double t = drv_.refine_roots ? refineRoot(t_root, i, found[i], y_pre) : t_root;
-    emitGridBefore(t);
-    Eigen::VectorXd y = y_pre;
+    Eigen::VectorXd y = y_root;
     const std::vector<EventRecord> evs = core_.crossing(t, y, i, found[i]);
     if (evs.empty()) continue;
     skipGridNear(t);
-    publish(t, y_pre, mode_before, evs, y);
+    publish(t, y_root, mode_before, evs, y);
     restart(t, y);
     return true;
   }
   return false;  // the crossing causes no event: the integrator just continues
-}
-
-// The root of witness i (crossing in `direction`) that the integrator returned at t lies past the
-// crossing of its interpolant by up to its root tolerance, 100 U (|t| + |h|). Bisection of
-// g_i(s, y(s)) on the last step's dense output, from a bracket [t - w, t] (w doubled until g_i has
-// the other sign at t - w, at most to the start of the step), to adjacent doubles. Returns the far
-// side (where g_i has crossed, as the integrator's own root), its state in y; t unchanged if g_i
-// has not crossed at t or no bracket is found within the step.
-double Run::refineRoot(double t, int witness, int direction, Eigen::VectorXd& y) {
-  Eigen::VectorXd g(model_.numWitnesses()), ys;
-  auto crossed = [&](double s) {
-    integ_->interpolate(s, ys);
-    model_.witnesses(s, ys.data(), g.data());
-    ++refine_evals_;
-    return direction * g(witness) >= 0;
-  };
-  const double t_start = integ_->currentTime() - integ_->lastStep();
-  if (!crossed(t)) return t;
-  double hi = t, lo = t;
-  for (double w = fuzz(t); crossed(lo = std::max(t - w, t_start)); w *= 2)
-    if (lo == t_start) return t;
-  for (double mid = lo + 0.5 * (hi - lo); mid > lo && mid < hi; mid = lo + 0.5 * (hi - lo))
-    (crossed(mid) ? hi : lo) = mid;
-  integ_->interpolate(hi, y);
-  return hi;
 }
 
 void Run::atStopTime(double t, const Eigen::VectorXd& y_stop) {
@@ -321,10 +292,7 @@ void Run::restart(double t, const Eigen::VectorXd& y) {
 
 void Run::closeSegment() {
   if (!segment_open_) return;
-  StatMap seg = integ_->segmentStats();
-  if (drv_.refine_roots) seg["root_refine_evals"] = static_cast<double>(refine_evals_);
-  refine_evals_ = 0;
-  res_.stats.addSegment(seg);
+  res_.stats.addSegment(integ_->segmentStats());
   segment_open_ = false;
 }
 

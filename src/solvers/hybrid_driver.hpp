@@ -48,11 +48,6 @@ struct DriverOptions {
   int chatter_max_events = 20;
   double chatter_window = 1e-3;
   int max_switches_per_instant = 8;
-  // Adaptive integrators: refine each located root on the dense output of the last step, to
-  // adjacent doubles (bisection of the witness along the interpolant), instead of keeping the
-  // integrator's own root, which lies up to 100 U (|t| + |h|) past the crossing. Off by default;
-  // for reference solutions (docs/case-format.md, output.refine_roots). RKG has no root finder.
-  bool refine_roots = false;
 };
 
 EventGuard guardOf(const DriverOptions& d);
