@@ -216,6 +216,14 @@ def event_tables(f):
              % (ref.attrs["n_events"], fmt(ref.attrs["event_agreement_max"]), fmt(ref.attrs["event_agreement_contact"]),
                 fmt(ref.attrs["event_agreement_release"]), fmt(ref.attrs["event_agreement_aero"]),
                 fmt(ref.attrs["event_agreement_count_diff"])))
+    if "event_resolve" in ref.attrs:
+        errs = [f[g]["event_err_max"][()] for g in ("cvode", "rkg") if g in f]
+        errs = np.concatenate([e[np.isfinite(e)].ravel() for e in errs]) if errs else np.array([])
+        L.append("")
+        L.append("Smallest event-time error reported (event_resolve): %s s; the study refuses a reference whose "
+                 "event times differ by more than event_resolve / 10 or whose event lists differ. Smallest "
+                 "event-time error in the grid: %s s." % (fmt(ref.attrs["event_resolve"]),
+                                                            fmt(errs.min()) if errs.size else "–"))
     L.append("")
     for gname, labels, xname in (("cvode", config_labels, "rtol"), ("rkg", rkg_labels, "dt")):
         if gname not in f:

@@ -51,6 +51,8 @@ StateGroup stateGroup(const std::string& n) {
 const char* toString(AtolPolicy p) { return p == AtolPolicy::scalar ? "scalar" : "scaled"; }
 
 std::string describe(const StudyMethod& m) {
+  if (m.solver == SolverKind::Arkode)
+    return "arkode-" + m.table + " rtol=" + num(m.rtol) + " atol=" + toString(m.atol);
   if (m.solver == SolverKind::Rkg)
     return std::string("rkg-") + (m.coefficients == RkgCoefficients::Exact ? "exact" : "tables") +
            " rule=" + toString(m.rule) + " dt=" + num(m.dt);
@@ -70,6 +72,7 @@ std::string runKey(const StudyMethod& m) {
 
 std::string inapplicable(const StudyMethod& m) {
   if (m.solver == SolverKind::Rkg) return m.dt > 0 ? "" : "RKG needs dt > 0";
+  if (m.solver == SolverKind::Arkode) return "";
   if (m.linear_solver == LinearSolverKind::klu && m.jacobian != JacobianKind::analytic)
     return "KLU needs the analytic Jacobian";
   if (m.stald && m.method != CvodeMethod::bdf) return "STALD applies to BDF only";

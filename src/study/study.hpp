@@ -44,9 +44,10 @@ struct StudyMethod {
   RkgCoefficients coefficients = RkgCoefficients::Exact;
   StopRule rule = StopRule::held;  // the gimbal-stop rule at step boundaries
   double dt = 0;
+  std::string table;  // SolverKind::Arkode (reference solutions only): the ARKODE table; rtol, atol as CVODE
 };
-// "cvode-adams rtol=1e-08 atol=scaled jac=analytic ls=dense q=0 stald=0" or
-// "rkg-exact rule=held dt=0.001".
+// "cvode-adams rtol=1e-08 atol=scaled jac=analytic ls=dense q=0 stald=0",
+// "arkode-ARKODE_VERNER_8_5_6 rtol=1e-14 atol=scaled" or "rkg-exact rule=held dt=0.001".
 std::string describe(const StudyMethod& m);
 // A stable file-name key of the setting (the per-run result file is DIR/runs/<key>.h5).
 std::string runKey(const StudyMethod& m);
@@ -77,6 +78,9 @@ struct StudyReference {
   // The smallest error the study reports: a reference whose two solutions differ by more than
   // resolve / 10 (max relative-to-peak over every state) is refused.
   double resolve = 1e-8;
+  // KIND events: the smallest event-time error the study reports [s]; a reference whose two event
+  // lists differ by more than event_resolve / 10 (or in their count) is refused. 0: not given.
+  double event_resolve = 0;
   double first_pass_rtol = 1e-8;  // the pass whose peaks scale atol (Adams, the case's scalar atol)
 };
 

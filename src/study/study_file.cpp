@@ -9,6 +9,7 @@
 
 #include "lvsim/io/h5file.hpp"
 #include "lvsim/io/toml_section.hpp"
+#include "lvsim/solvers/arkode_integrator.hpp"
 #include "lvsim/model/format.hpp"
 #include "lvsim/sim/case_fields.hpp"
 
@@ -24,7 +25,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The integrator and stop names of the case file (sim/case_fields.hpp), and the study's own. The
 // study lists only the integrators a study runs, and its method order fixes study.h5's method codes
 // (0 adams, 1 bdf).
-const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"rkg", SolverKind::Rkg}};
+const Names<SolverKind> kSolver{{"cvode", SolverKind::Cvode}, {"arkode", SolverKind::Arkode}, {"rkg", SolverKind::Rkg}};
 const Names<CvodeMethod> kMethod{{"adams", CvodeMethod::adams}, {"bdf", CvodeMethod::bdf}};
 const Names<AtolPolicy> kAtol{{"scalar", AtolPolicy::scalar}, {"scaled", AtolPolicy::scaled}};
 const Names<JacobianKind>& kJac = jacobianNames();
@@ -99,6 +100,13 @@ StudyMethod readMethod(const TomlSection& s, double dt_out) {
     m.rule = pick(s, "rule", kRule, StopRule::held);
     m.dt = positive(s, "dt");
     checkDivides(s, "dt", m.dt, dt_out);
+  } else if (m.solver == SolverKind::Arkode) {
+    m.table = s.string("table");
+    const ArkodeTable* t = findArkodeTable(m.table);
+    if (!t) s.fail("table", "unknown ARKODE table '" + m.table + "' (known: " + arkodeTableList() + ")");
+    if (t->embedded_order == 0) s.fail("table", "'" + m.table + "' has no embedding (a reference needs error control)");
+    m.rtol = positive(s, "rtol");
+    m.atol = pick(s, "atol", kAtol, AtolPolicy::scaled);
   } else {
     m.method = named(s, "method", s.string("method"), kMethod);
     m.rtol = positive(s, "rtol");
@@ -122,6 +130,7 @@ StudyReference readReference(const TomlSection& s, double dt_out) {
   r.methods = {readMethod(s.section("a"), dt_out), readMethod(s.section("b"), dt_out)};
   if (runKey(r.methods[0]) == runKey(r.methods[1])) s.fail("b", "the two solutions must be computed differently");
   r.resolve = positive(s, "resolve");
+  if (s.has("event_resolve")) r.event_resolve = positive(s, "event_resolve");
   if (s.has("first_pass_rtol")) r.first_pass_rtol = positive(s, "first_pass_rtol");
   s.finish();
   return r;
@@ -380,6 +389,7 @@ void writeReference(H5Writer& w, const StudySpec& spec, const ReferenceSummary& 
   w.setStringAttr(g, "solution_a", describe(spec.reference.methods[0]));
   w.setStringAttr(g, "solution_b", describe(spec.reference.methods[1]));
   w.setDoubleAttr(g, "resolve", spec.reference.resolve);
+  if (spec.reference.event_resolve > 0) w.setDoubleAttr(g, "event_resolve", spec.reference.event_resolve);
   w.setDoubleAttr(g, "first_pass_rtol", spec.reference.first_pass_rtol);
   const EventErrors& e = ref.event_agreement;
   w.setIntAttr(g, "n_events", static_cast<std::int64_t>(ref.events.size()));
@@ -464,6 +474,9 @@ StudySpec readStudy(const std::string& file, const std::string& kind) {
     spec.repeats = static_cast<int>(r);
   }
   spec.reference = readReference(root.section("reference"), b.driver.dt_out);
+  if ((kind == "events") != (spec.reference.event_resolve > 0))
+    root.fail("reference.event_resolve", kind == "events" ? "missing key (the smallest event-time error reported, s)"
+                                                          : "applies to kind events only");
   readGrid(root, spec);
   if (kind == "rkg-order" && (!spec.grid.blocks.empty() || spec.grid.rkg_dt.empty()))
     root.fail(spec.grid.blocks.empty() ? "rkg" : "grid", "an rkg-order study has an [rkg] sweep and no [[grid]] block");

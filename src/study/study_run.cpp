@@ -84,16 +84,23 @@ RunCase studyCase(const StudySpec& spec, const StudyMethod& m, const std::vector
     c.rkg_coefficients = m.coefficients;
     return c;
   }
+  std::vector<double> atol_vec;
+  if (m.atol == AtolPolicy::scaled) {
+    if (peaks.empty()) throw std::logic_error("study: scaled atol before the first pass");
+    for (double p : peaks) atol_vec.push_back(m.rtol * std::max(p, kPeakFloor));
+  }
+  if (m.solver == SolverKind::Arkode) {
+    ArkodeOptions& o = c.arkode;
+    o.table = m.table, o.rtol = m.rtol, o.atol = spec.scalar_atol, o.atol_vec = atol_vec;
+    o.max_steps = kStudyMaxSteps;
+    return c;
+  }
   CvodeOptions& o = c.cvode;
   o.method = m.method, o.rtol = m.rtol, o.jacobian = m.jacobian, o.linear_solver = m.linear_solver;
   o.max_order = m.max_order, o.stald = m.stald;
   o.max_steps = kStudyMaxSteps;  // a study measures the work, it does not cut a run short for it
   o.atol = spec.scalar_atol;
-  o.atol_vec.clear();
-  if (m.atol == AtolPolicy::scaled) {
-    if (peaks.empty()) throw std::logic_error("study: scaled atol before the first pass");
-    for (double p : peaks) o.atol_vec.push_back(m.rtol * std::max(p, kPeakFloor));
-  }
+  o.atol_vec = atol_vec;
   return c;
 }
 
@@ -166,6 +173,15 @@ void checkReference(const StudySpec& spec, const ReferenceSummary& ref) {
                      "the two reference solutions differ by " + formatNumber(worst, 3) +
                          " of peak, more than resolve/10 = " + formatNumber(spec.reference.resolve / 10, 3) +
                          " (tighten the reference or raise resolve)");
+  const double ev_resolve = spec.reference.event_resolve;
+  const EventErrors& e = ref.event_agreement;
+  if (ev_resolve > 0 && (e.count_diff != 0 || !(std::isnan(e.max) || e.max <= ev_resolve / 10)))
+    throw InputError(spec.file, "reference.event_resolve", 0,
+                     e.count_diff != 0 ? "the two reference solutions have different event lists (" +
+                                             formatNumber(e.count_diff, 3) + " events missed or extra)"
+                                       : "the two reference solutions' event times differ by " + formatNumber(e.max, 3) +
+                                             " s, more than event_resolve/10 = " + formatNumber(ev_resolve / 10, 3) +
+                                             " s (tighten the reference or raise event_resolve)");
 }
 
 StudyRunner::StudyRunner(const StudySpec& spec, const DataProgramResult& data, const ReferenceSummary& ref,

@@ -23,10 +23,15 @@ f = h5py.File(sys.argv[1], "r")
 ref, c, r = f["reference"], f["cvode"], f["rkg"]
 kinds = ref["event_t"].attrs["kinds"].split()
 assert kinds.count(b"release") == 3 and kinds.count(b"stick_neg") == 2 and kinds.count(b"stick_pos") == 1, kinds
-# Both reference solutions locate every event; measured agreement 4e-11 s on the full case. 1e-9 s
-# is 100x the smallest CVODE error of the grid's tightest run (1e-7 s): the reference resolves it.
+# Both reference solutions (CVODE Adams rtol 1e-15, ARKODE Verner 6(5) rtol 1e-14) locate every
+# event, to 1e-12 s (measured 1.6e-13 s here, 4.3e-13 s on the full case): the refusal rule for
+# event times, agreement <= 1/10 of the smallest event-time error reported, holds for every run.
 assert ref.attrs["event_agreement_count_diff"] == 0
-assert ref.attrs["event_agreement_max"] <= 1e-9, ref.attrs["event_agreement_max"]
+agree = ref.attrs["event_agreement_max"]
+assert agree <= 1e-12 and agree <= ref.attrs["event_resolve"] / 10, agree
+errs = np.concatenate([g["event_err_max"][()].ravel() for g in (c, r)])
+assert np.all(errs[np.isfinite(errs)] >= ref.attrs["event_resolve"]), errs
+assert agree <= np.nanmin(errs) / 10, (agree, np.nanmin(errs))
 assert np.all(c["status"][()] == 1) and np.all(c["event_count_diff"][()] == 0)
 assert np.all(c["root_evals"][()] > 0) and np.all(c["segments"][()] >= 7) and np.all(c["chatter"][()] == 0)
 e = c["event_err_max"][()]  # [config, rtol 1e-4 1e-6 1e-8]
@@ -43,5 +48,11 @@ sed "s#case = \"#case = \"$SRC/configs/studies/#" "$STUDY" > "$W/base.toml"
 { cat "$W/base.toml"; echo "contacts = 3"; } > "$W/unknown.toml"
 sed 's/^dt = .*/dt = []/' "$W/base.toml" > "$W/empty.toml"
 bad events unknown "contacts"
+grep -v '^event_resolve' "$W/base.toml" > "$W/noresolve.toml"
+bad events noresolve "reference.event_resolve: missing key"
+# BDF at rtol 1e-13 passes the state check (1.7e-9 of peak <= resolve/10) but its event times are
+# 1.5e-11 s off: refused by the event rule.
+sed 's/^b = .*/b = { solver = "cvode", method = "bdf", rtol = 1e-13 }/' "$W/base.toml" > "$W/bdfref.toml"
+bad events bdfref "reference.event_resolve: the two reference solutions' event times differ by" multiline
 bad events empty "rkg.dt: empty list"
 echo "check_study_events: ok"

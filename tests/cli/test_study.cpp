@@ -16,6 +16,7 @@
 #include "lvsim/io/errors.hpp"
 #include "lvsim/study/study.hpp"
 #include "lvsim/study/study_file.hpp"
+#include "lvsim/study/study_run.hpp"
 
 using namespace lvsim;
 
@@ -211,6 +212,27 @@ TEST(StudyFile, BadInputNamesTheKey) {
                                                     grid))
                 .find("reference.b: the two solutions must be computed differently"),
             std::string::npos);
+  const std::string arkode = "[reference]\na = { solver = \"cvode\", method = \"adams\", rtol = 1e-12 }\n"
+                             "b = { solver = \"arkode\", table = \"ARKODE_KNOTH_WOLKE_3_3\", rtol = 1e-12 }\nresolve = 1e-7\n";
+  EXPECT_NE(readError(writeStudyFile("s7.toml", arkode + grid)).find("reference.b.table: 'ARKODE_KNOTH_WOLKE_3_3' has no embedding"),
+            std::string::npos);
+  EXPECT_NE(readError(writeStudyFile("s8.toml", std::string(kReference) + "event_resolve = 1e-11\n" + grid))
+                .find("reference.event_resolve: applies to kind events only"),
+            std::string::npos);
+}
+
+TEST(StudyFile, ArkodeReferenceAndEventResolve) {
+  const StudySpec s = readStudy(LVSIM_SOURCE_DIR "/configs/studies/events.toml", "events");
+  const StudyMethod& b = s.reference.methods[1];
+  EXPECT_EQ(b.solver, SolverKind::Arkode);
+  EXPECT_EQ(describe(b), "arkode-ARKODE_VERNER_8_5_6 rtol=1e-14 atol=scaled");
+  EXPECT_EQ(s.reference.event_resolve, 1e-11);
+  const std::vector<double> peaks(28, 2.0);
+  const RunCase c = studyCase(s, b, peaks);
+  EXPECT_EQ(c.solver, SolverKind::Arkode);
+  EXPECT_EQ(c.arkode.table, "ARKODE_VERNER_8_5_6");
+  ASSERT_EQ(c.arkode.atol_vec.size(), 28u);
+  EXPECT_EQ(c.arkode.atol_vec[0], 2e-14);  // rtol * peak: the scaled policy
 }
 
 // `--breakpoints stop` on a B.4 gain case: g3 and g4 step at TGC8 and TGC9, so the RHS jumps there.
