@@ -217,7 +217,7 @@ def event_tables(f):
                 fmt(ref.attrs["event_agreement_release"]), fmt(ref.attrs["event_agreement_aero"]),
                 fmt(ref.attrs["event_agreement_count_diff"])))
     if "event_resolve" in ref.attrs:
-        errs = [f[g]["event_err_max"][()] for g in ("cvode", "rkg") if g in f]
+        errs = [f[g]["event_err_" + cls][()] for g in ("cvode", "rkg") if g in f for cls in ("contact", "release", "aero")]
         errs = np.concatenate([e[np.isfinite(e)].ravel() for e in errs]) if errs else np.array([])
         L.append("")
         L.append("Smallest event-time error reported (event_resolve): %s s; the study refuses a reference whose "

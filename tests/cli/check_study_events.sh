@@ -29,7 +29,7 @@ assert kinds.count(b"release") == 3 and kinds.count(b"stick_neg") == 2 and kinds
 assert ref.attrs["event_agreement_count_diff"] == 0
 agree = ref.attrs["event_agreement_max"]
 assert agree <= 1e-12 and agree <= ref.attrs["event_resolve"] / 10, agree
-errs = np.concatenate([g["event_err_max"][()].ravel() for g in (c, r)])
+errs = np.concatenate([g["event_err_" + k][()].ravel() for g in (c, r) for k in ("contact", "release", "aero")])
 assert np.all(errs[np.isfinite(errs)] >= ref.attrs["event_resolve"]), errs
 assert agree <= np.nanmin(errs) / 10, (agree, np.nanmin(errs))
 assert np.all(c["status"][()] == 1) and np.all(c["event_count_diff"][()] == 0)
