@@ -447,6 +447,25 @@ TEST(GimbalStop, ReleaseWhenTheStopWouldHaveToPull) {
   }
 }
 
+// A dense output (ARKODE's Lagrange interpolant: weights that sum to 1 only to rounding) can hand
+// the release a stuck state one ulp past the stop. The release restores the stuck state exactly, so
+// the mode-exit check does not read it as a new contact (a spurious graze at every release).
+TEST(GimbalStop, ReleaseFromARoundedStuckStateIsNoContact) {
+  ClosedLoopVehicle v = makeVehicle({});
+  Eigen::VectorXd y = contactState(v, -1, -2 * kBetaMax);
+  EventRecord ev;
+  ASSERT_TRUE(v.handleWitness(kT, y, 1, -1, ev));
+  setActuatorOutput(v, y, -0.95 * kBetaMax);  // the engine is pulled off the stop: release
+  y(kBeta) = std::nextafter(-kBetaMax, -1.0);
+  y(kDof + kBeta) = 1e-300;
+  ASSERT_TRUE(v.handleWitness(kT, y, 0, -1, ev));
+  EXPECT_EQ(ev.kind, "release");
+  EXPECT_EQ(y(kBeta), -kBetaMax);
+  EXPECT_EQ(y(kDof + kBeta), 0.0);
+  EXPECT_FALSE(v.checkModeExit(kT, y, ev));
+  EXPECT_EQ(v.gimbalMode(), GimbalMode::Free);
+}
+
 TEST(GimbalStop, MomentumLawKeepsTheNonBetaMomenta) {
   StopConfig stop;
   stop.impact = ImpactLaw::Momentum;
