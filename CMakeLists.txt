@@ -190,6 +190,10 @@ if(LVSIM_FUZZ)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     target_compile_definitions(${name} PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
+  # lvsim's right-hand side at given states, the reference bench/scipy_peer.py checks itself
+  # against (tests/cli/check_scipy_peer_rhs.sh); not a Google Benchmark.
+  add_executable(rhs_probe bench/rhs_probe.cpp)
+  target_link_libraries(rhs_probe PRIVATE lvsim_io)
 endif()
 
 if(LVSIM_BUILD_BENCH)
@@ -201,6 +205,10 @@ if(LVSIM_BUILD_BENCH)
     target_link_libraries(${name} PRIVATE lvsim_cli benchmark::benchmark_main)
     target_compile_definitions(${name} PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
+  # lvsim's right-hand side at given states, the reference bench/scipy_peer.py checks itself
+  # against (tests/cli/check_scipy_peer_rhs.sh); not a Google Benchmark.
+  add_executable(rhs_probe bench/rhs_probe.cpp)
+  target_link_libraries(rhs_probe PRIVATE lvsim_io)
 endif()
 
 # The Python reader package (docs/python.md): importable from the build tree with
