@@ -173,17 +173,6 @@ class Coefficients:
             self.v = np.array([g[k][()] for k in self.names])  # (field, node)
         self.index = {k: i for i, k in enumerate(self.names)}
 
-    def at(self, t):
-        """Linear between nodes, the end value held outside (as CoefficientTable)."""
-        x = self.t
-        if t <= x[0]:
-            return self.v[:, 0]
-        if t >= x[-1]:
-            return self.v[:, -1]
-        i = int(np.searchsorted(x, t, side="right")) - 1
-        b = (t - x[i]) / (x[i + 1] - x[i])
-        return (1 - b) * self.v[:, i] + b * self.v[:, i + 1]
-
     def field(self, name):
         """Index (scalar) or indices (vector: _1.._3; matrix: _11.._33 row-major) of a field."""
         if name in self.index:
@@ -205,92 +194,123 @@ def read_wind(path):
 # The closed loop
 
 
+# The Section 2 equations as entries: M (row, column, field, sign) and f (row, z column, field,
+# sign) with z = (q, q', beta_A, alpha), the free gimbal. Every entry is one coefficient, so the
+# matrices at a node interpolate exactly as the coefficients do (the sign flip is exact): they are
+# assembled once per node and interpolated per call, the cheap form of the same equations.
+QD, BETA_A, ALPHA, NZ = NQ, 2 * NQ, 2 * NQ + 1, 2 * NQ + 2
+R3 = range(3)
+M_ENTRIES = ([(BETA, Y, "L_E", -1), (BETA, PHI, "J_E", 1), (Y, BETA, "B_E", -1), (PHI, BETA, "C_E", -1)]
+             + [(BETA, ETA + k, f"K_E_{k + 1}", -1) for k in R3]
+             + [(Y, YS + l, f"Nbar_tl_{l + 1}", 1) for l in R3] + [(PHI, YS + l, f"Nbar_rl_{l + 1}", -1) for l in R3]
+             + [(ETA + i, BETA, f"D_E_{i + 1}", -1) for i in R3] + [(ETA + i, PHI, f"G_E_{i + 1}", -1) for i in R3]
+             + [(ETA + i, YS + l, f"Nbar_bl_{i + 1}{l + 1}", 1) for i in R3 for l in R3]
+             + [(YS + j, Y, None, 1) for j in R3] + [(YS + j, PHI, f"Ubar_sl_{j + 1}", -1) for j in R3]
+             + [(YS + j, ETA + k, f"Gbar_sl_{j + 1}{k + 1}", 1) for j in R3 for k in R3])
+F_ENTRIES = ([(BETA, QD + BETA, "Nbar_E", -1), (BETA, BETA, "N_E", -1), (BETA, BETA_A, "N_E", 1), (BETA, PHI, "P_E", -1),
+              (Y, PHI, "U_t", 1), (Y, ALPHA, "A_t", 1), (Y, BETA, "B_t", 1),
+              (PHI, ALPHA, "A_r", -1), (PHI, BETA, "B_r", -1)]
+             + [(Y, ETA + k, f"G_tl_{k + 1}", 1) for k in R3]
+             + [(PHI, YS + l, f"N_rl_{l + 1}", 1) for l in R3] + [(PHI, ETA + k, f"G_rl_{k + 1}", 1) for k in R3]
+             + [(ETA + i, QD + ETA + i, f"Gbar_bl_{i + 1}", -1) for i in R3]
+             + [(ETA + i, ETA + i, f"G_bl_{i + 1}", -1) for i in R3]
+             + [(ETA + i, BETA, f"B_bl_{i + 1}", 1) for i in R3] + [(ETA + i, ALPHA, f"N_alpha_{i + 1}", 1) for i in R3]
+             + [(ETA + i, YS + l, f"N_bl_{i + 1}{l + 1}", 1) for i in R3 for l in R3]
+             + [(ETA + i, ETA + k, f"N_eta_{i + 1}{k + 1}", 1) for i in R3 for k in R3]
+             + [(ETA + i, QD + ETA + k, f"N_etadot_{i + 1}{k + 1}", -1) for i in R3 for k in R3]
+             + [(YS + j, QD + YS + j, f"Nbar_sl_{j + 1}", -1) for j in R3] + [(YS + j, YS + j, f"N_sl_{j + 1}", -1) for j in R3]
+             + [(YS + j, PHI, "U_t", 1) for j in R3]
+             + [(YS + j, ETA + k, f"G_sl_{j + 1}{k + 1}", 1) for j in R3 for k in R3])
+
+
 class ClosedLoop:
     def __init__(self, case, coefficients, wind):
         self.case, self.k = case, coefficients
         if coefficients.variant != case.variant:
             raise CaseError(f"{case.path}: variant {case.variant} but the coefficient file has {coefficients.variant}")
         self.wind_t, self.wind_a = wind
-        self.F_N, self.F_rg, self.F_a, self.act = control_filters(case.filters)
-        sizes = [len(self.F_N[1]), len(self.F_rg[1]), len(self.F_a[1]), len(self.act[1]) if case.actuator else 0]
+        F_N, F_rg, F_a, act = control_filters(case.filters)
+        blocks = [F_N, F_rg, F_a] + ([act] if case.actuator else [])
+        sizes = [len(b[1]) for b in blocks]
         starts = np.cumsum([2 * NQ] + sizes)
-        self.s_pos, self.s_rate, self.s_acc, self.s_act = (slice(a, a + n) for a, n in zip(starts, sizes))
+        self.s_pos, self.s_rate, self.s_acc = (slice(a, a + n) for a, n in zip(starts[:3], sizes[:3]))
+        self.s_act = slice(starts[3], starts[3] + (sizes[3] if case.actuator else 0))
         self.n = int(starts[-1])
-        f = coefficients.field
-        self.i = {name: f(name) for name in (
-            "U_t A_t B_t B_E G_tl Nbar_tl A_r B_r C_E Nbar_rl N_rl G_rl Nbar_sl N_sl Ubar_sl Gbar_sl G_sl "
-            "Gbar_bl G_bl B_bl D_E G_E N_alpha Nbar_bl N_bl N_eta N_etadot Nbar_E N_E J_E L_E P_E K_E V "
-            "l_a Y_a Yp_a Yp_G Yp_RG").split()}
+        # The filters and the actuator as one block-diagonal x' = A x + B u, u = (u_pos, r_i, accel, beta_c).
+        nf = self.n - 2 * NQ
+        self.A_f, self.B_f = np.zeros((nf, nf)), np.zeros((nf, 4))
+        for k, (A, B, _, _) in enumerate(blocks):
+            s = slice(starts[k] - 2 * NQ, starts[k] - 2 * NQ + sizes[k])
+            self.A_f[s, s], self.B_f[s, k] = A, B
+        self.F_N, self.F_rg, self.F_a, self.act = F_N, F_rg, F_a, act
+        ix = coefficients.index
+        v = coefficients.v
+        nn = v.shape[1]
+        self.M_nodes, self.F_nodes = np.tile(np.eye(NQ), (nn, 1, 1)), np.zeros((nn, NQ, NZ))
+        for r, col, name, sign in M_ENTRIES:
+            self.M_nodes[:, r, col] = sign * (v[ix[name]] if name else 1.0)
+        for r, col, name, sign in F_ENTRIES:
+            self.F_nodes[:, r, col] += sign * v[ix[name]]
+        # The coefficients used outside M and f (alpha and the instruments), a table of their own.
+        rows, self.i = [], {}
+        for name in "U_t V l_a Y_a Yp_a Yp_G Yp_RG".split():
+            idx = coefficients.field(name)
+            self.i[name] = len(rows) if isinstance(idx, int) else slice(len(rows), len(rows) + 3)
+            rows += [idx] if isinstance(idx, int) else idx
+        self.v_sensors = v[rows]
+
+    def segment(self, x, t):
+        """(i, b): t = (1 - b) x_i + b x_i+1, clamped (the end values hold outside the knots)."""
+        if t <= x[0] or len(x) == 1:
+            return 0, 0.0
+        if t >= x[-1]:
+            return len(x) - 2, 1.0
+        i = int(np.searchsorted(x, t, side="right")) - 1
+        return i, (t - x[i]) / (x[i + 1] - x[i])
 
     def alpha_w(self, t):
-        x, y = self.wind_t, self.wind_a
-        if len(x) == 1 or t <= x[0]:
-            return y[0]
-        if t >= x[-1]:
-            return y[-1]
-        i = int(np.searchsorted(x, t, side="right")) - 1
-        b = (t - x[i]) / (x[i + 1] - x[i])
-        return (1 - b) * y[i] + b * y[i + 1]
+        i, b = self.segment(self.wind_t, t)
+        return self.wind_a[0] if len(self.wind_t) == 1 else (1 - b) * self.wind_a[i] + b * self.wind_a[i + 1]
 
-    def coefficients(self, t):
-        cv = self.k.at(t)
-        return {name: cv[idx] if isinstance(idx, int) else cv[np.array(idx)] for name, idx in self.i.items()}
+    def at(self, t):
+        """Coefficients (the sensor ones, by name), M and the f matrix at t, linear between nodes."""
+        i, b = self.segment(self.k.t, t)
+        if len(self.k.t) == 1:
+            cv, M, F = self.v_sensors[:, 0], self.M_nodes[0].copy(), self.F_nodes[0].copy()
+        else:
+            v = self.v_sensors
+            cv = (1 - b) * v[:, i] + b * v[:, i + 1]
+            M = (1 - b) * self.M_nodes[i] + b * self.M_nodes[i + 1]
+            F = (1 - b) * self.F_nodes[i] + b * self.F_nodes[i + 1]
+        c = {name: cv[idx] for name, idx in self.i.items()}
+        return c, M, F
 
-    def mass_system(self, c, side, q, qd, beta_A, alpha):
-        """M (9 x 9) and f (9 x k) of Section 2; side 0 free, +1/-1 held on that stop."""
-        M = np.eye(NQ)
-        M[BETA, Y], M[BETA, PHI] = -c["L_E"], c["J_E"]
-        M[Y, BETA], M[PHI, BETA] = -c["B_E"], -c["C_E"]
-        M[BETA, ETA:ETA + 3] = -c["K_E"]
-        M[Y, YS:YS + 3], M[PHI, YS:YS + 3] = c["Nbar_tl"], -c["Nbar_rl"]
-        M[ETA:ETA + 3, BETA], M[ETA:ETA + 3, PHI] = -c["D_E"], -c["G_E"]
-        M[ETA:ETA + 3, YS:YS + 3] = c["Nbar_bl"]
-        M[YS:YS + 3, Y], M[YS:YS + 3, PHI] = 1.0, -c["Ubar_sl"]
-        M[YS:YS + 3, ETA:ETA + 3] = c["Gbar_sl"]
-        beta = q[BETA] if side == 0 else np.full_like(q[BETA], side * self.case.beta_max)
-        phi, eta, etad, ys, ysd = q[PHI], q[ETA:ETA + 3], qd[ETA:ETA + 3], q[YS:YS + 3], qd[YS:YS + 3]
-        f = np.empty_like(q)
-        f[BETA] = -c["Nbar_E"] * qd[BETA] - c["N_E"] * (beta - beta_A) - c["P_E"] * phi
-        f[Y] = c["U_t"] * phi + c["A_t"] * alpha + c["B_t"] * beta + c["G_tl"] @ eta
-        f[PHI] = -c["A_r"] * alpha - c["B_r"] * beta + c["N_rl"] @ ys + c["G_rl"] @ eta
-        f[ETA:ETA + 3] = (-c["Gbar_bl"][:, None] * etad - c["G_bl"][:, None] * eta + np.outer(c["B_bl"], beta)
-                          + c["N_bl"] @ ys + np.outer(c["N_alpha"], alpha) + c["N_eta"] @ eta - c["N_etadot"] @ etad)
-        f[YS:YS + 3] = (-c["Nbar_sl"][:, None] * ysd - c["N_sl"][:, None] * ys + c["U_t"] * phi + c["G_sl"] @ eta)
-        if side != 0:
-            M[BETA, :], M[:, BETA], M[BETA, BETA] = 0.0, 0.0, 1.0
-            f[BETA] = 0.0
-        return M, f
-
-    def evaluate(self, t, Yk, side, gains, c=None, wind=True):
-        """ydot (n x k) at states Yk (n x k) and the free gimbal acceleration pieces."""
-        c = self.coefficients(t) if c is None else c
+    def evaluate(self, t, Yk, side, gains, wind=True):
+        """ydot (n x k) at the states Yk (n x k); side 0: gimbal free, +1/-1: held on that stop."""
+        c, M, F = self.at(t)
         a0, a1, K_N = gains
         q, qd = Yk[:NQ], Yk[NQ:2 * NQ]
+        eta, etad = q[ETA:ETA + 3], qd[ETA:ETA + 3]
         alpha = q[PHI] - qd[Y] / max(c["V"], self.case.v_floor) + (self.alpha_w(t) if wind else 0.0)
-        phi_i = q[PHI] + c["Yp_G"] @ q[ETA:ETA + 3]
-        r_i = qd[PHI] + c["Yp_RG"] @ qd[ETA:ETA + 3]
-        xN, xr, xa = Yk[self.s_pos], Yk[self.s_rate], Yk[self.s_acc]
-        rg = self.F_rg[2] @ xr + self.F_rg[3] * r_i
-        u_pos = a0 * phi_i + a1 * rg
-        beta_c = K_N * (self.F_N[2] @ xN + self.F_N[3] * u_pos)  # g2 = g3 = g4 = 0
-        if self.case.actuator:
-            xA = Yk[self.s_act]
-            beta_A = self.act[2] @ xA + self.act[3] * beta_c
-        else:
-            beta_A = beta_c
-        M, f = self.mass_system(c, side, q, qd, beta_A, alpha)
-        qdd = np.linalg.solve(M, f)
+        phi_i = q[PHI] + c["Yp_G"] @ eta
+        r_i = qd[PHI] + c["Yp_RG"] @ etad
+        xN, xr = Yk[self.s_pos], Yk[self.s_rate]
+        u_pos = a0 * phi_i + a1 * (self.F_rg[2] @ xr + self.F_rg[3] * r_i)
+        beta_c = K_N * (self.F_N[2] @ xN + self.F_N[3] * u_pos)  # + g2 F_a + g3 Y + g4 Y' with g = 0
+        beta_A = self.act[2] @ Yk[self.s_act] + self.act[3] * beta_c if self.case.actuator else beta_c
+        z = np.concatenate([Yk[:2 * NQ], beta_A[None], alpha[None]])
+        if side != 0:  # held: beta'' = 0, beta at the stop in f, the engine column out of M
+            z[BETA] = side * self.case.beta_max
+            M[BETA, :], M[:, BETA], M[BETA, BETA] = 0.0, 0.0, 1.0
+            F[BETA, :] = 0.0
+        qdd = np.linalg.solve(M, F @ z)
         accel = (qdd[Y] - c["l_a"] * qdd[PHI] + c["Y_a"] @ qdd[ETA:ETA + 3]
-                 - c["U_t"] * (q[PHI] + c["Yp_a"] @ q[ETA:ETA + 3]))
+                 - c["U_t"] * (q[PHI] + c["Yp_a"] @ eta))
         ydot = np.empty_like(Yk)
         ydot[:NQ], ydot[NQ:2 * NQ] = qd, qdd
         if side != 0:
             ydot[BETA] = ydot[NQ + BETA] = 0.0
-        for (A, B, _, _), x, u, s in ((self.F_N, xN, u_pos, self.s_pos), (self.F_rg, xr, r_i, self.s_rate),
-                                       (self.F_a, xa, accel, self.s_acc)):
-            ydot[s] = A @ x + np.outer(B, u)
-        if self.case.actuator:
-            ydot[self.s_act] = self.act[0] @ xA + np.outer(self.act[1], beta_c)
+        ydot[2 * NQ:] = self.A_f @ Yk[2 * NQ:] + self.B_f @ np.array([u_pos, r_i, accel, beta_c])
         return ydot
 
     def rhs(self, t, y, side, gains):
@@ -298,9 +318,8 @@ class ClosedLoop:
 
     def jacobian(self, t, side, gains):
         """The loop is affine in y at fixed t and mode: J = f(t, I) without its constant part."""
-        c = self.coefficients(t)
         Z = np.hstack([np.eye(self.n), np.zeros((self.n, 1))])
-        F = self.evaluate(t, Z, side, gains, c)
+        F = self.evaluate(t, Z, side, gains)
         return F[:, :-1] - F[:, -1:]
 
     def free_gimbal_acceleration(self, t, y, s, gains):
