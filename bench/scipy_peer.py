@@ -405,7 +405,7 @@ def flight(model, method, rtol, atol, t_out):
     checkModeExit): contact puts beta on the stop with beta' = 0 (seed impact) and sticks if the
     free gimbal acceleration pushes outward, else grazes; on the stop, the release fires when
     s beta''_free + eps falls through 0. After every event and at every switch time the mode exit
-    test runs until no more switch (lvsim's settle). Returns samples at t_out and the event count."""
+    test runs until no more switch (lvsim's settle). Returns samples at t_out, the event times and the RHS count."""
     from scipy.integrate import solve_ivp
 
     case = model.case
@@ -413,7 +413,8 @@ def flight(model, method, rtol, atol, t_out):
     stops = [s for s in case.switch_times if case.t0 < s < case.t_final] + [case.t_final]
     t, y, side = case.t0, model.initial_state(state_names(model)), 0
     out = np.full((len(t_out), model.n), np.nan)
-    n_events = n_rhs = 0
+    n_rhs = same_instant = 0
+    event_times = []
 
     def contact(t, y, s, gains):
         y[BETA], y[NQ + BETA] = s * bmax, 0.0
@@ -457,19 +458,37 @@ def flight(model, method, rtol, atol, t_out):
                         t_eval=t_eval, **kw)
         if sol.status < 0:
             raise RuntimeError(f"{method} failed at t = {sol.t[-1]}: {sol.message}")
-        got = min(sol.y.shape[1], len(sel))
-        out[sel[:got]] = sol.y[:, :got].T
+        ys = np.reshape(np.asarray(sol.y, dtype=float), (model.n, -1))  # [] when no t_eval point was reached
+        got = min(ys.shape[1], len(sel))
+        out[sel[:got]] = ys[:, :got].T
         n_rhs += sol.nfev
         hit = [k for k, te in enumerate(sol.t_events or []) if len(te)]
         if hit:
             k = hit[0]
-            t, y = float(sol.t_events[k][0]), sol.y_events[k][0].copy()
-            n_events += 1
+            t_ev, y = past_crossing(float(sol.t_events[k][0]), sol.y_events[k][0].copy(), ev[k], fun)
+            same_instant = same_instant + 1 if t_ev == t else 0
+            if same_instant > 10:
+                raise RuntimeError(f"chattering: more than 10 events at t = {t}")
+            t = t_ev
+            event_times.append(t)
             side = contact(t, y, 1 if k == 0 else -1, gains) if side == 0 else 0
         else:
-            t, y = t_end, sol.y[:, -1].copy()
+            t, y = t_end, ys[:, -1].copy()
     out[t_out == case.t_final] = y
-    return out, n_events, n_rhs
+    return out, np.array(event_times), n_rhs
+
+
+def past_crossing(t, y, g, fun):
+    """The event's state on the far side of the witness's zero, as CVODE's root finding returns it:
+    brentq on the step's interpolant returns a time within rounding of the zero on either side, and
+    on the near side the mode exit test would undo the event (a release at s beta''_free = +0 would
+    stick again at once). Euler steps of 1e-12 s upward (a state change of 1e-12 of its rate) until
+    the witness has crossed."""
+    dt = 1e-12
+    while g.direction * g(t, y) <= 0 and dt < 1e-6:
+        y = y + dt * fun(t, y)
+        t, dt = t + dt, 2 * dt
+    return t, y
 
 
 def output_times(case):
@@ -482,8 +501,8 @@ def run(args):
     model = load(args.case, args.coefficients, args.wind)
     scale = np.loadtxt(args.atol_scale)
     t_out = output_times(model.case)
-    samples, n_events, n_rhs = flight(model, args.method, args.rtol, args.rtol * scale, t_out)
-    np.savez(args.out, t=t_out, y=samples, names=np.array(state_names(model)), n_events=n_events, n_rhs=n_rhs)
+    samples, event_times, n_rhs = flight(model, args.method, args.rtol, args.rtol * scale, t_out)
+    np.savez(args.out, t=t_out, y=samples, names=np.array(state_names(model)), event_times=event_times, n_rhs=n_rhs)
     return 0
 
 

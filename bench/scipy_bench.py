@@ -1,0 +1,281 @@
+#!/usr/bin/python3
+"""SciPy's solve_ivp against lvsim on one case, whole processes, at equal accuracy (issue 9).
+
+    scipy_bench.py BUILD_DIR [--case CASE] [--out DIR] [--repeats 3] [--cap 300] [--doc docs/performance.md]
+
+1. `lvsim data` writes the coefficient file (timed: the Data Program); `rhs_probe --wind` the
+   wind angle table; the peer's self-check (bench/scipy_peer.py check) must pass.
+2. The reference: a first pass (CVODE Adams, rtol 1e-8) gives each state's peak p_i and the
+   atol scale s_i = max(p_i, 1e-6 max p); CVODE Adams and BDF at rtol 1e-12, atol 1e-12 s_i must
+   agree within 1e-7 of peak on every state (10x below the accuracy asked); Adams is the reference.
+3. The accuracy of a run: max over the states of max |y_i - y_ref,i| / p_i over the output grid
+   (dt_out; event samples excluded, both runs sample the grid).
+4. For each method (lvsim: CVODE Adams, BDF; SciPy: DOP853, LSODA, RK45, BDF) the loosest rtol of
+   1e-3, 3e-4, 1e-4, ... (atol_i = rtol s_i) whose accuracy is <= 1e-6 of peak; a SciPy process that
+   takes longer than --cap seconds is stopped and reported as "> cap" (a lower bound).
+5. The process at that setting timed --repeats times (the search run is the first): CPU time
+   (user + sys of the process and its children: start, loading, integration, output) and wall time,
+   medians; peak RSS. lvsim uses `--coefficients FILE` when `lvsim run --help` lists it, else the
+   Data Program in memory (its time is then in the run; `lvsim data` is reported alone).
+The table goes into --doc between the markers <!-- scipy_peer begin --> / <!-- scipy_peer end -->.
+"""
+import argparse
+import os
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PY = "/usr/bin/python3"
+LADDER = [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10]
+GOAL = 1e-6
+BEGIN, END = "<!-- scipy_peer begin -->", "<!-- scipy_peer end -->"
+
+
+def timed(cmd, cap=None):
+    """(cpu s, wall s, max RSS MiB, returncode) of one process; returncode None when capped."""
+    t0 = time.perf_counter()
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = None if cap is None else t0 + cap
+    while True:
+        pid, status, ru = os.wait4(p.pid, os.WNOHANG)
+        if pid:
+            break
+        if deadline and time.perf_counter() > deadline:
+            p.kill()
+            os.wait4(p.pid, 0)
+            return cap, time.perf_counter() - t0, 0.0, None
+        time.sleep(0.02)
+    wall = time.perf_counter() - t0
+    err = p.stderr.read().decode()
+    rc = os.waitstatus_to_exitcode(status)
+    if rc != 0:
+        sys.stderr.write(f"{' '.join(cmd)}: exit {rc}\n{err}")
+    return ru.ru_utime + ru.ru_stime, wall, ru.ru_maxrss / 1024, rc
+
+
+def case_copy(case, out, atol):
+    """The case with its file paths made absolute and the atol vector (the copy lives in `out`)."""
+    base = os.path.dirname(os.path.abspath(case))
+    text = open(case).read()
+    for key in ("vehicle", "profile", "aero_table"):
+        text = re.sub(rf'^({key}\s*=\s*)"(.*?)"', lambda m: f'{m.group(1)}"{os.path.join(base, m.group(2))}"',
+                      text, flags=re.M)
+    if atol is not None:
+        vec = "atol = [" + ", ".join(repr(float(a)) for a in atol) + "]"
+        text, n = re.subn(r"^atol\s*=.*$", vec, text, flags=re.M)
+        if n == 0:
+            text = re.sub(r"^\[solver\]\s*$", "[solver]\n" + vec, text, flags=re.M)
+    open(out, "w").write(text)
+    return out
+
+
+def grid_of_run(path, names):
+    with h5py.File(path, "r") as f:
+        if f.attrs["status"].decode() != "ok":
+            raise RuntimeError(f"{path}: {f.attrs['status_message'].decode()}")
+        tr = f["trajectory"]
+        keep = tr["is_event_sample"][()] == 0
+        t = tr["time"][()][keep]
+        y = np.column_stack([tr[n][()][keep] for n in names])
+    t, first = np.unique(np.round(t, 9), return_index=True)
+    return t, y[first]
+
+
+class Bench:
+    def __init__(self, a):
+        self.a, self.build = a, a.build
+        self.lvsim, self.probe = os.path.join(a.build, "lvsim"), os.path.join(a.build, "rhs_probe")
+        os.makedirs(a.out, exist_ok=True)
+        self.o = lambda name: os.path.join(a.out, name)
+        help_text = subprocess.run([self.lvsim, "run", "--help"], capture_output=True, text=True).stdout
+        self.use_coefficients = "--coefficients" in help_text
+        self.names = [l.split()[1] for l in subprocess.run([self.lvsim, "run", a.case, "--list-states"],
+                      capture_output=True, text=True, check=True).stdout.splitlines() if l.startswith("state ")]
+        self.rows, self.notes = [], []
+
+    def log(self, msg):
+        print(msg, flush=True)
+
+    def setup(self):
+        vehicle = re.search(r'^vehicle\s*=\s*"(.*?)"', open(self.a.case).read(), re.M).group(1)
+        vehicle = os.path.join(os.path.dirname(os.path.abspath(self.a.case)), vehicle)
+        data = [timed([self.lvsim, "data", vehicle, "-o", self.o("coeffs.h5")]) for _ in range(self.a.repeats)]
+        self.data_cpu = statistics.median(d[0] for d in data)
+        self.data_wall = statistics.median(d[1] for d in data)
+        self.log(f"lvsim data: {self.data_cpu:.3f} s CPU, {self.data_wall:.3f} s wall (median of {len(data)})")
+        subprocess.run([self.probe, self.a.case, "--wind", self.o("wind.txt")], check=True)
+        check = subprocess.run([PY, os.path.join(HERE, "scipy_peer.py"), "check", self.a.case, self.o("coeffs.h5"),
+                                self.o("wind.txt"), self.probe], capture_output=True, text=True)
+        self.check_line = check.stdout.strip()
+        self.log(self.check_line)
+        if check.returncode != 0:
+            raise SystemExit("the peer's RHS differs from lvsim's: no timing")
+
+    def lvsim_cmd(self, method, rtol, out):
+        case = case_copy(self.a.case, self.o(f"case_{rtol:.0e}.toml"), rtol * self.scale)
+        cmd = [self.lvsim, "run", "-q", case, "--method", method, "--rtol", repr(rtol), "-o", out]
+        return cmd + (["--coefficients", self.o("coeffs.h5")] if self.use_coefficients else [])
+
+    def reference(self):
+        case = case_copy(self.a.case, self.o("pass1.toml"), None)  # the case's own atol
+        subprocess.run([self.lvsim, "run", "-q", case, "--method", "adams", "--rtol", "1e-8", "-o", self.o("pass1.h5")],
+                       check=True)
+        _, y = grid_of_run(self.o("pass1.h5"), self.names)
+        peak = np.max(np.abs(y), axis=0)
+        self.scale = np.maximum(peak, 1e-6 * peak.max())
+        np.savetxt(self.o("atol_scale.txt"), self.scale)
+        for m in ("adams", "bdf"):
+            c = timed(self.lvsim_cmd(m, 1e-12, self.o(f"ref_{m}.h5")))
+            self.log(f"reference {m} rtol 1e-12: {c[0]:.1f} s CPU")
+        self.t_ref, self.y_ref = grid_of_run(self.o("ref_adams.h5"), self.names)
+        self.peak = np.max(np.abs(self.y_ref), axis=0)
+        self.ref_agree = self.error(*grid_of_run(self.o("ref_bdf.h5"), self.names))
+        self.log(f"reference: Adams and BDF agree within {self.ref_agree[0]:.2e} of peak ({self.ref_agree[1]})")
+        if self.ref_agree[0] > GOAL / 10:
+            raise SystemExit(f"the two reference runs differ by more than {GOAL / 10:g} of peak: no reference")
+
+    def error(self, t, y):
+        """(largest |y - y_ref| / peak over states and common grid times, worst state)."""
+        common, ia, ib = np.intersect1d(np.round(t, 9), np.round(self.t_ref, 9), return_indices=True)
+        if len(common) < 0.9 * len(self.t_ref):
+            raise RuntimeError(f"only {len(common)} of {len(self.t_ref)} reference samples in common")
+        d = np.max(np.abs(y[ia] - self.y_ref[ib]), axis=0) / self.peak
+        if np.isnan(d).any():
+            return np.inf, "nan"
+        return float(d.max()), self.names[int(np.argmax(d))]
+
+    def search(self, who, method, command, read):
+        """The loosest ladder rtol reaching GOAL, then the repeats: one table row."""
+        for rtol in LADDER:
+            out = self.o(f"{who}_{method}_{rtol:.0e}")
+            c = timed(command(rtol, out), None if who == "lvsim" else self.a.cap)
+            if c[3] is None:
+                self.log(f"{who} {method} rtol {rtol:.0e}: stopped at the cap ({self.a.cap:.0f} s)")
+                return self.row(who, method, rtol, None, [c], capped=True)
+            if c[3] != 0:
+                self.log(f"{who} {method} rtol {rtol:.0e}: failed (exit {c[3]})")
+                continue
+            err = self.error(*read(out))
+            self.log(f"{who} {method} rtol {rtol:.0e}: {err[0]:.2e} of peak ({err[1]}), {c[0]:.2f} s CPU")
+            if err[0] <= GOAL:
+                runs = [c] + [timed(command(rtol, out)) for _ in range(self.a.repeats - 1)]
+                return self.row(who, method, rtol, err, runs)
+        return self.row(who, method, None, None, [], capped=False)
+
+    def row(self, who, method, rtol, err, runs, capped=False):
+        r = {"who": who, "method": method, "rtol": rtol, "err": err, "capped": capped, "n": len(runs),
+             "cpu": statistics.median(x[0] for x in runs) if runs else None,
+             "wall": statistics.median(x[1] for x in runs) if runs else None,
+             "rss": max(x[2] for x in runs) if runs else None,
+             "cpus": [x[0] for x in runs]}
+        self.rows.append(r)
+        return r
+
+    def run_all(self):
+        for m in ("adams", "bdf"):
+            self.search("lvsim", m, lambda rtol, out, m=m: self.lvsim_cmd(m, rtol, out + ".h5"),
+                        lambda out: grid_of_run(out + ".h5", self.names))
+        peer = os.path.join(HERE, "scipy_peer.py")
+        for m in self.a.methods:
+            cmd = lambda rtol, out, m=m: [PY, peer, "run", self.a.case, self.o("coeffs.h5"), self.o("wind.txt"),
+                                          "--method", m, "--rtol", repr(rtol), "--atol-scale",
+                                          self.o("atol_scale.txt"), "--out", out + ".npz"]
+            self.search("scipy", m, cmd, self.read_peer)
+
+    def read_peer(self, out):
+        d = np.load(out + ".npz")
+        if list(d["names"]) != self.names:
+            raise RuntimeError("peer state names differ from lvsim's")
+        return d["t"], d["y"]
+
+    def table(self):
+        done = [r for r in self.rows if r["cpu"] is not None and not r["capped"]]
+        best = {w: min((r for r in done if r["who"] == w), key=lambda r: r["cpu"], default=None) for w in ("lvsim", "scipy")}
+        lines = [BEGIN, "",
+                 f"Case `{os.path.relpath(self.a.case, os.path.join(HERE, '..'))}`, measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by "
+                 f"`scripts/bench-scipy.sh` (bench/scipy_bench.py; one run, medians of {self.a.repeats} processes; "
+                 f"{os.cpu_count()}-core shared machine). Accuracy: the largest difference from the reference over every "
+                 f"state and output sample (dt_out, event samples excluded) as a fraction of that state's peak; goal "
+                 f"{GOAL:g}. Reference: CVODE Adams at rtol 1e-12, atol_i = 1e-12 max(peak_i, 1e-6 max peak), which "
+                 f"CVODE BDF at the same tolerances matches within {self.ref_agree[0]:.1e} of peak ({self.ref_agree[1]}). "
+                 f"Each method at the loosest rtol of the ladder 1e-3, 3e-4, 1e-4, ... (atol_i = rtol max(peak_i, 1e-6 max "
+                 f"peak)) that reaches the goal. CPU = user + sys of the whole process (start, loading the "
+                 f"coefficients, integration, output).", "",
+                 f"Self-check of the peer's RHS against lvsim's (bench/rhs_probe): {self.check_line}", "",
+                 "| program | method | rtol | accuracy (of peak) | worst state | CPU s (median) | wall s (median) | peak RSS MiB | CPU s of each process |",
+                 "|---|---|---|---|---|---|---|---|---|"]
+        for r in self.rows:
+            prog = "lvsim run" if r["who"] == "lvsim" else "SciPy solve_ivp"
+            if r["capped"]:
+                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | not reached | | > {self.a.cap:.0f} (capped) | | | |")
+            elif r["cpu"] is None:
+                lines.append(f"| {prog} | {r['method']} | none of the ladder | | | | | | |")
+            else:
+                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | {r['err'][0]:.2e} | {r['err'][1]} | "
+                             f"{r['cpu']:.3f} | {r['wall']:.3f} | {r['rss']:.0f} | "
+                             + ", ".join(f"{c:.3f}" for c in r["cpus"]) + " |")
+        lines.append("")
+        src = "from the coefficient file (`--coefficients`)" if self.use_coefficients else \
+            (f"with the Data Program in memory (this branch has no `--coefficients`); `lvsim data` alone takes "
+             f"{self.data_cpu:.3f} s CPU ({self.data_wall:.3f} s wall), median of {self.a.repeats}")
+        lines.append(f"lvsim runs {src}.")
+        if best["lvsim"] and best["scipy"]:
+            ratio = best["scipy"]["cpu"] / best["lvsim"]["cpu"]
+            lines.append(f"SciPy's best ({best['scipy']['method']}, {best['scipy']['cpu']:.3f} s) / lvsim's best "
+                         f"({best['lvsim']['method']}, {best['lvsim']['cpu']:.3f} s), CPU: **{ratio:.1f}x**.")
+            if not self.use_coefficients:
+                net = best["lvsim"]["cpu"] - self.data_cpu
+                if net > 0:
+                    lines.append(f"With the Data Program's time taken out of lvsim's run ({best['lvsim']['cpu']:.3f} - "
+                                 f"{self.data_cpu:.3f} = {net:.3f} s, an estimate of a run from the coefficient file): "
+                                 f"{best['scipy']['cpu'] / net:.1f}x.")
+        lines += ["", END]
+        return "\n".join(lines)
+
+    def write_doc(self, text):
+        doc = self.a.doc
+        old = open(doc).read() if os.path.exists(doc) else "# Performance\n"
+        if BEGIN in old and END in old:
+            new = old[: old.index(BEGIN)] + text + old[old.index(END) + len(END):]
+        else:
+            new = old.rstrip("\n") + "\n\n## SciPy peer\n\n" + SECTION_INTRO + "\n\n" + text + "\n"
+        open(doc + ".tmp", "w").write(new)
+        os.replace(doc + ".tmp", doc)
+
+
+SECTION_INTRO = """`bench/scipy_peer.py` writes the closed-loop right-hand side a second time, in NumPy, from the
+coefficient file `lvsim data` writes and the case TOML (tomllib), and integrates the flight with
+SciPy's `solve_ivp`. The table below is written by `scripts/bench-scipy.sh` (on demand, not in CI);
+what the peer implements, how it handles the gimbal stop and what it reads from lvsim are
+described after the table."""
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("build")
+    p.add_argument("--case", default=os.path.join(HERE, "..", "configs", "saturn_v_as506_case.toml"))
+    p.add_argument("--out", default="/tmp/lvsim-scipy-bench")
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--cap", type=float, default=300.0, help="seconds per SciPy process before it is stopped")
+    p.add_argument("--methods", nargs="+", default=["DOP853", "LSODA", "RK45", "BDF"])
+    p.add_argument("--doc", default=os.path.join(HERE, "..", "docs", "performance.md"))
+    a = p.parse_args()
+    a.case = os.path.abspath(a.case)
+    b = Bench(a)
+    b.setup()
+    b.reference()
+    b.run_all()
+    text = b.table()
+    print(text)
+    b.write_doc(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
