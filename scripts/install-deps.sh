@@ -7,7 +7,7 @@ pkgs=(build-essential cmake pkg-config
       libhdf5-dev hdf5-tools libtomlplusplus-dev googletest libgtest-dev libbenchmark-dev
       clang libclang-rt-14-dev ccache
       python3-h5py python3-numpy python3-matplotlib python3-xarray python3-h5netcdf python3-netcdf4
-      python3-pandas python3-pytest)
+      python3-pandas python3-pytest python3-scipy)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
