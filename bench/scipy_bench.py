@@ -11,8 +11,9 @@
 3. The accuracy of a run: max over the states of max |y_i - y_ref,i| / p_i over the output grid
    (dt_out; event samples excluded, both runs sample the grid).
 4. For each method (lvsim: CVODE Adams, BDF; SciPy: DOP853, LSODA, RK45, BDF) the loosest rtol of
-   1e-3, 3e-4, 1e-4, ... (atol_i = rtol s_i) whose accuracy is <= 1e-6 of peak; a SciPy process that
-   takes longer than --cap seconds is stopped and reported as "> cap" (a lower bound).
+   the ladder 1e-3, 3e-4, 1e-4, ... 1e-10 (atol_i = rtol s_i) whose accuracy is <= 1e-6 of peak
+   (search: Bench.search); a SciPy process that takes longer than --cap wall seconds is stopped and
+   reported with the CPU it had used, a lower bound.
 5. The process at that setting timed --repeats times (the search run is the first): CPU time
    (user + sys of the process and its children: start, loading, integration, output) and wall time,
    medians; peak RSS. lvsim uses `--coefficients FILE` when `lvsim run --help` lists it, else the
@@ -38,7 +39,8 @@ BEGIN, END = "<!-- scipy_peer begin -->", "<!-- scipy_peer end -->"
 
 
 def timed(cmd, cap=None):
-    """(cpu s, wall s, max RSS MiB, returncode) of one process; returncode None when capped."""
+    """(cpu s, wall s, max RSS MiB, returncode) of one process; returncode None when stopped at
+    the cap (wall seconds: the machine is shared), with the CPU it had used by then."""
     t0 = time.perf_counter()
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = None if cap is None else t0 + cap
@@ -48,8 +50,8 @@ def timed(cmd, cap=None):
             break
         if deadline and time.perf_counter() > deadline:
             p.kill()
-            os.wait4(p.pid, 0)
-            return cap, time.perf_counter() - t0, 0.0, None
+            _, _, ru = os.wait4(p.pid, 0)
+            return ru.ru_utime + ru.ru_stime, time.perf_counter() - t0, ru.ru_maxrss / 1024, None
         time.sleep(0.02)
     wall = time.perf_counter() - t0
     err = p.stderr.read().decode()
@@ -151,22 +153,47 @@ class Bench:
         return float(d.max()), self.names[int(np.argmax(d))]
 
     def search(self, who, method, command, read):
-        """The loosest ladder rtol reaching GOAL, then the repeats: one table row."""
-        for rtol in LADDER:
-            out = self.o(f"{who}_{method}_{rtol:.0e}")
+        """The loosest ladder rtol reaching GOAL, then the repeats: one table row. The error is
+        close to proportional to rtol, so from 1e-5 each trial jumps to the ladder entry below
+        rtol GOAL/err; after the first pass, the entries above it are tried until one fails."""
+        tried = {}
+
+        def trial(k):
+            rtol, out = LADDER[k], self.o(f"{who}_{method}_{LADDER[k]:.0e}")
             c = timed(command(rtol, out), None if who == "lvsim" else self.a.cap)
             if c[3] is None:
-                self.log(f"{who} {method} rtol {rtol:.0e}: stopped at the cap ({self.a.cap:.0f} s)")
-                return self.row(who, method, rtol, None, [c], capped=True)
-            if c[3] != 0:
+                self.log(f"{who} {method} rtol {rtol:.0e}: stopped at the cap ({self.a.cap:.0f} s wall, {c[0]:.1f} s CPU)")
+                tried[k] = (None, c)
+            elif c[3] != 0:
                 self.log(f"{who} {method} rtol {rtol:.0e}: failed (exit {c[3]})")
-                continue
-            err = self.error(*read(out))
-            self.log(f"{who} {method} rtol {rtol:.0e}: {err[0]:.2e} of peak ({err[1]}), {c[0]:.2f} s CPU")
-            if err[0] <= GOAL:
-                runs = [c] + [timed(command(rtol, out)) for _ in range(self.a.repeats - 1)]
-                return self.row(who, method, rtol, err, runs)
-        return self.row(who, method, None, None, [], capped=False)
+                tried[k] = (np.inf, c)
+            else:
+                err = self.error(*read(out))
+                self.log(f"{who} {method} rtol {rtol:.0e}: {err[0]:.2e} of peak ({err[1]}), {c[0]:.2f} s CPU")
+                tried[k] = (err, c)
+            return tried[k]
+
+        k = LADDER.index(1e-5)
+        while k < len(LADDER):
+            err, c = trial(k)
+            if err is None:
+                return self.row(who, method, LADDER[k], None, [c], capped=True)
+            e = err if err is np.inf else err[0]
+            if e <= GOAL:
+                break
+            guess = LADDER[k] * GOAL / e if np.isfinite(e) else LADDER[k] / 10
+            k = max(k + 1, next((j for j, r in enumerate(LADDER) if r <= guess), len(LADDER) - 1))
+        else:
+            return self.row(who, method, None, None, [], capped=False)
+        while k > 0 and k - 1 not in tried:  # looser entries not tried yet
+            err, c = trial(k - 1)
+            if err is None or err is np.inf or err[0] > GOAL:
+                break
+            k -= 1
+        err, c = tried[k]
+        runs = [c] + [timed(command(LADDER[k], self.o(f"{who}_{method}_{LADDER[k]:.0e}")))
+                      for _ in range(self.a.repeats - 1)]
+        return self.row(who, method, LADDER[k], err, runs)
 
     def row(self, who, method, rtol, err, runs, capped=False):
         r = {"who": who, "method": method, "rtol": rtol, "err": err, "capped": capped, "n": len(runs),
@@ -204,7 +231,7 @@ class Bench:
                  f"state and output sample (dt_out, event samples excluded) as a fraction of that state's peak; goal "
                  f"{GOAL:g}. Reference: CVODE Adams at rtol 1e-12, atol_i = 1e-12 max(peak_i, 1e-6 max peak), which "
                  f"CVODE BDF at the same tolerances matches within {self.ref_agree[0]:.1e} of peak ({self.ref_agree[1]}). "
-                 f"Each method at the loosest rtol of the ladder 1e-3, 3e-4, 1e-4, ... (atol_i = rtol max(peak_i, 1e-6 max "
+                 f"Each method at the loosest rtol of the ladder 1e-3, 3e-4, 1e-4, ... 1e-10 (atol_i = rtol max(peak_i, 1e-6 max "
                  f"peak)) that reaches the goal. CPU = user + sys of the whole process (start, loading the "
                  f"coefficients, integration, output).", "",
                  f"Self-check of the peer's RHS against lvsim's (bench/rhs_probe): {self.check_line}", "",
@@ -213,7 +240,8 @@ class Bench:
         for r in self.rows:
             prog = "lvsim run" if r["who"] == "lvsim" else "SciPy solve_ivp"
             if r["capped"]:
-                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | not reached | | > {self.a.cap:.0f} (capped) | | | |")
+                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | not reached: stopped after {self.a.cap:.0f} s wall | | "
+                             f"> {r['cpu']:.1f} (lower bound) | | | |")
             elif r["cpu"] is None:
                 lines.append(f"| {prog} | {r['method']} | none of the ladder | | | | | | |")
             else:
