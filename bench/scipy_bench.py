@@ -196,7 +196,12 @@ class Bench:
         return self.row(who, method, LADDER[k], err, runs)
 
     def row(self, who, method, rtol, err, runs, capped=False):
+        solver_cpu = None
+        if who == "lvsim" and rtol is not None and not capped:  # the integration alone, from the run file
+            with h5py.File(self.o(f"lvsim_{method}_{rtol:.0e}.h5"), "r") as f:
+                solver_cpu = float(f["solver"].attrs["cpu_time_s"])
         r = {"who": who, "method": method, "rtol": rtol, "err": err, "capped": capped, "n": len(runs),
+             "solver_cpu": solver_cpu,
              "cpu": statistics.median(x[0] for x in runs) if runs else None,
              "wall": statistics.median(x[1] for x in runs) if runs else None,
              "rss": max(x[2] for x in runs) if runs else None,
@@ -253,6 +258,9 @@ class Bench:
             (f"with the Data Program in memory (this branch has no `--coefficients`); `lvsim data` alone takes "
              f"{self.data_cpu:.3f} s CPU ({self.data_wall:.3f} s wall), median of {self.a.repeats}")
         lines.append(f"lvsim runs {src}.")
+        if best["lvsim"]:
+            lines.append(f"lvsim's integration alone (run file `/solver` `cpu_time_s`, {best['lvsim']['method']}): "
+                         f"{best['lvsim']['solver_cpu']:.3f} s CPU.")
         if best["lvsim"] and best["scipy"]:
             ratio = best["scipy"]["cpu"] / best["lvsim"]["cpu"]
             lines.append(f"SciPy's best ({best['scipy']['method']}, {best['scipy']['cpu']:.3f} s) / lvsim's best "
