@@ -8,7 +8,7 @@ coefficient file `lvsim data` writes and the case TOML, integrated with scipy.in
         points; exit 1 if not.
     scipy_peer.py run CASE COEFFS.h5 WIND --method M --rtol R --atol-scale FILE --out OUT.npz
         one whole flight (the process the benchmark times: start, loading, integration).
-    scipy_peer.py bench ...   see bench/scipy_bench.py (the timing and the table).
+    The timing and the table: bench/scipy_bench.py (scripts/bench-scipy.sh).
 
 WIND is the wind angle table the lvsim model uses (`rhs_probe CASE --wind WIND`: lines "t alpha_w",
 or "# calm"): an input like the coefficients, not part of the RHS (docs/performance.md, "SciPy peer").
@@ -174,12 +174,10 @@ class Coefficients:
         self.index = {k: i for i, k in enumerate(self.names)}
 
     def field(self, name):
-        """Index (scalar) or indices (vector: _1.._3; matrix: _11.._33 row-major) of a field."""
+        """Index (scalar) or indices (vector: _1.._3) of a field."""
         if name in self.index:
             return self.index[name]
-        if f"{name}_1" in self.index:
-            return [self.index[f"{name}_{i}"] for i in range(1, 4)]
-        return [[self.index[f"{name}_{i}{k}"] for k in range(1, 4)] for i in range(1, 4)]
+        return [self.index[f"{name}_{i}"] for i in range(1, 4)]
 
 
 def read_wind(path):
@@ -437,7 +435,11 @@ def flight(model, method, rtol, atol, t_out):
 
     while t < case.t_final:
         t_end = next(s for s in stops if s > t)
-        gains = case.gains(t)  # constant within the segment (it ends at the next switch)
+        # Constant within the segment (it ends at the next switch). lvsim's exit test at a switch
+        # sees the old gains, this one the new: the same result with the actuator on, as A(s) is
+        # strictly proper and beta''_free does not depend on the gains; without the actuator, a
+        # switch while on the stop could differ (not in the cases the peer is run on).
+        gains = case.gains(t)
         side = settle(t, y, side, gains)
         if side == 0 and case.stop:
             ev = [lambda t, y: y[BETA] - bmax, lambda t, y: y[BETA] + bmax]
