@@ -175,7 +175,7 @@ if(LVSIM_BUILD_TESTS)
     lvsim_label(${name} cli label)
     if(label)
       add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:lvsim> ${CMAKE_SOURCE_DIR})
-      set_tests_properties(${name} PROPERTIES LABELS ${label})
+      set_tests_properties(${name} PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77)  # 77: skipped (a script says why)
     endif()
   endforeach()
 endif()
@@ -201,6 +201,10 @@ if(LVSIM_BUILD_BENCH)
     target_link_libraries(${name} PRIVATE lvsim_cli benchmark::benchmark_main)
     target_compile_definitions(${name} PRIVATE LVSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
+  # lvsim's right-hand side at given states, the reference bench/scipy_peer.py checks itself
+  # against (tests/cli/check_scipy_peer_rhs.sh); not a Google Benchmark.
+  add_executable(rhs_probe bench/rhs_probe.cpp)
+  target_link_libraries(rhs_probe PRIVATE lvsim_io)
 endif()
 
 # The Python reader package (docs/python.md): importable from the build tree with
