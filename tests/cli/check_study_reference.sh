@@ -4,7 +4,7 @@
 # shortened to 0.3 .. 20.3 s to keep the suite fast (the trajectory up to 20.3 s does not depend on
 # the later span; the Data Program of the reference vehicle still costs a few seconds); the stop and
 # nonlinear-aero cases (test vehicle, 10 s) run whole. The accuracy studies measure this setting at
-# 1.7e-7 (flight), 6.5e-8 (stop), 8.2e-8 (aero) of peak over the whole span; the check asks for 1e-6
+# 1.7e-7 (flight), 6.1e-8 (stop), 8.2e-8 (aero) of peak over the whole span; the check asks for 1e-6
 # at every published time, and for the stop and aero cases the same event sequence with times within
 # 1e-6 s, so a wrong reference (or a changed model) fails it.
 # Usage: bash check_study_reference.sh LVSIM_BINARY SOURCE_DIR
