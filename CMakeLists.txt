@@ -38,6 +38,8 @@ endif()
 
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Spectra 1.0 REQUIRED)  # header-only: the lowest beam modes by shift-invert Lanczos
+find_package(Threads REQUIRED)      # the Data Program computes its nodes on a thread pool
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
@@ -63,7 +65,8 @@ file(GLOB LVSIM_MODEL_SRC CONFIGURE_DEPENDS src/model/*.cpp)
 add_library(lvsim_model STATIC ${LVSIM_MODEL_SRC})
 target_include_directories(lvsim_model PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen)
+# Spectra is used inside beam.cpp only (header-only): not part of the installed interface.
+target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:Spectra::Spectra>)
 
 # Solvers: integration (SUNDIALS CVODE, KLU, RKG); knows nothing of file formats.
 file(GLOB LVSIM_SOLVERS_SRC CONFIGURE_DEPENDS src/solvers/*.cpp)

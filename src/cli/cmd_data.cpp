@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "lvsim/cli/verbosity.hpp"
+#include "lvsim/io/coefficient_file.hpp"
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/output_provenance.hpp"
 #include "lvsim/io/vehicle_toml.hpp"
@@ -14,6 +15,7 @@ namespace {
 
 struct DataArgs {
   std::string vehicle, output, listing, variant = "resolved";
+  int threads = 0;  // 0: the machine's cores
 };
 
 int runData(const DataArgs& a, int argc, char** argv) {
@@ -22,7 +24,9 @@ int runData(const DataArgs& a, int argc, char** argv) {
     const Variant variant = a.variant == "1967-literal" ? Variant::Literal1967 : Variant::Resolved;
     DataProgramResult r;
     try {
-      r = runDataProgram(v, variant);
+      DataProgramOptions o;
+      o.threads = a.threads;
+      r = runDataProgram(v, variant, o);
       if (!r.cascade_error.empty()) throw std::domain_error(r.cascade_error);  // the listing needs it
     } catch (const std::domain_error& e) {
       throw InputError(a.vehicle, "", 0, e.what());
@@ -30,7 +34,7 @@ int runData(const DataArgs& a, int argc, char** argv) {
     std::vector<std::string> inputs = {a.vehicle};
     for (const std::string& f : vehicleTableFiles(a.vehicle)) inputs.push_back(f);
     const ProvenanceAttrs prov = makeProvenance(argc, argv, inputs);
-    writeDataProgramH5(a.output, r, prov);
+    writeDataProgramH5(a.output, r, prov, coefficientContentHash(a.vehicle, variant));
     if (!a.listing.empty()) writeDataProgramListing(a.listing, r, prov);
     if (verbosity() == Verbosity::verbose)
       for (const std::string& p : r.placeholders) std::cerr << "lvsim data:   placeholder: " << p << "\n";
@@ -53,6 +57,8 @@ void addDataCommand(CLI::App& app, int argc, char** argv) {
   sub->add_option("-o,--output", args->output, "HDF5 output file")->required();
   sub->add_option("--listing", args->listing, "also write a plain-text listing");
   sub->add_option("--variant", args->variant, "model variant")->check(CLI::IsMember({"resolved", "1967-literal"}));
+  sub->add_option("-j,--threads", args->threads, "nodes computed in parallel (default: the machine's cores)")
+      ->check(CLI::PositiveNumber);
   sub->callback([args, argc, argv]() {
     const int rc = runData(*args, argc, argv);
     if (rc != 0) throw CLI::RuntimeError(rc);

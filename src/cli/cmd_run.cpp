@@ -16,9 +16,10 @@ namespace lvsim {
 namespace {
 
 struct RunArgs {
-  std::string case_file, output, solver, init = "case";
+  std::string case_file, output, solver, init = "case", coefficients;
   std::string method, table, dt, rtol, breakpoints;  // [solver] overrides, as text for the case's field list
   bool list_states = false;
+  int threads = 0;  // of a Data Program computed in memory; 0: the machine's cores
   CLI::Option *dt_opt = nullptr, *rtol_opt = nullptr, *method_opt = nullptr, *table_opt = nullptr,
               *breakpoints_opt = nullptr;
 };
@@ -58,7 +59,8 @@ int runCase(const RunArgs& a, int argc, char** argv) {
     if (a.output.empty() && !a.list_states) throw InputError("", "--output", 0, "required (the HDF5 run file)");
     RunCase c = readRunCase(a.case_file);
     applyOverrides(a, c);
-    RunSetup s = buildRun(c);
+    if (!a.coefficients.empty()) c.coefficient_file = a.coefficients;
+    RunSetup s = buildRun(c, runCaseDataProgram(c, a.threads, true));
     printWarnings(std::cerr, "run", s);
     if (a.list_states) {
       printStateList(std::cout, *s.model);
@@ -114,6 +116,9 @@ void addRunCommand(CLI::App& app, int argc, char** argv) {
   args->rtol_opt = sub->add_option("--rtol", args->rtol, "CVODE / ARKODE relative tolerance")->type_name("FLOAT");
   args->breakpoints_opt = sub->add_option("--breakpoints", args->breakpoints, "CVODE / ARKODE breakpoint policy")
                               ->check(CLI::IsMember({"ignore", "stop", "reinit"}));
+  sub->add_option("--coefficients", args->coefficients, "coefficient file of lvsim data (replaces the case's coefficient_file)");
+  sub->add_option("-j,--threads", args->threads, "threads of a Data Program computed in memory (default: all cores)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--init", args->init, "initial state: the case's [initial], the full trim or the drift trim at t0")
       ->check(CLI::IsMember({"case", "trim", "trim-drift"}));
   sub->callback([args, argc, argv]() {

@@ -35,29 +35,14 @@ std::vector<Column> section2Columns(const DataProgramResult& r) {
 
 std::vector<Column> cascadeColumns(const std::vector<CascadeCoefficients>& set) {
   std::vector<Column> cols;
-  char buf[16];
-  for (int n = 67; n <= 163; ++n) {
-    if (!cascadeKUsed(n)) continue;
-    std::snprintf(buf, sizeof buf, "K%03d", n);
-    Column c{buf, cascadeKUnits(n), std::string("cascade coefficient K") + std::to_string(n) + " (Appendix B)", {}};
-    for (const auto& k : set) c.values.push_back(k.K[n]);
-    cols.push_back(std::move(c));
+  CascadeCoefficients probe;
+  visitCascadeColumns(probe, [&](const std::string& name, const char* units, const std::string& long_name, double&) {
+    cols.push_back({name, units, long_name, {}});
+  });
+  for (CascadeCoefficients k : set) {
+    std::size_t n = 0;
+    visitCascadeColumns(k, [&](const std::string&, const char*, const std::string&, double& v) { cols[n++].values.push_back(v); });
   }
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) {
-      Column c{"C_" + std::to_string(j + 1) + std::to_string(i + 1), "1",
-               "cascade coefficient C_ji (slosh row j, mode i; B.30)", {}};
-      for (const auto& k : set) c.values.push_back(k.C(j, i));
-      cols.push_back(std::move(c));
-    }
-  for (int n = 1; n <= 9; ++n) {
-    Column c{"Q" + std::to_string(n), "1", "cascade coefficient Q (B.29, column-major)", {}};
-    for (const auto& k : set) c.values.push_back(k.Q[n]);
-    cols.push_back(std::move(c));
-  }
-  Column cond{"cond_A_se", "1", "2-norm condition number of the slosh-station pivot A_se", {}};
-  for (const auto& k : set) cond.values.push_back(k.cond_A_se);
-  cols.push_back(std::move(cond));
   return cols;
 }
 
@@ -195,9 +180,12 @@ std::string fieldName(const char* name, int i, int k) {
   return s;
 }
 
-void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov) {
+void writeDataProgramH5(const std::string& path, const DataProgramResult& r, const ProvenanceAttrs& prov,
+                        const std::string& content_hash) {
   H5Writer w(path);
   writeProvenance(w, prov);
+  w.setIntAttr("/", "coefficient_schema_version", kCoefficientSchemaVersion);
+  w.setStringAttr("/", "content_hash", content_hash);
   w.setStringAttr("/", "variant", r.variant == Variant::Resolved ? "resolved" : "1967-literal");
   w.setStringAttr("/", "placeholders", joinLines(r.placeholders));
   w.setIntAttr("/", "n_placeholders", static_cast<std::int64_t>(r.placeholders.size()));

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lvsim/io/coefficient_file.hpp"
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/input_limits.hpp"
 #include "lvsim/io/number.hpp"
@@ -549,6 +550,7 @@ RunCase readRunCase(const std::string& file) {
   rc.vehicle = existingFile(root, "vehicle");
   const FieldReader top(root);
   visitTopFields(top, rc);
+  if (root.has("coefficient_file")) rc.coefficient_file = existingFile(root, "coefficient_file");
   readTimes(root, rc);
   readSolver(optionalSection(root, "solver"), rc);  // first: [stop] and [output] depend on it
   rc.control = readControl(root.section("control"));
@@ -611,6 +613,7 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   a["vehicle"] = c.vehicle;
   AttributeWriter top(a, "");
   visitTopFields(top, c);
+  if (c.coefficient_file.empty()) a.erase("coefficient_file");  // as in the case: absent = computed
   a["t0"] = text(c.t0);
   a["t_final"] = text(c.t_final);
   controlAttributes(c.control, a);
@@ -657,14 +660,31 @@ WindAngleSource windAngleSource(const RunCase& c, WindSetup* resolved) {
   };
 }
 
-DataProgramResult runCaseDataProgram(const RunCase& c) {
-  const VehicleDescription v = readVehicleToml(c.vehicle);  // readRunCase resolved it against the case file
-  if (c.t0 < v.nodes.front() || c.t_final > v.nodes.back())
-    throw InputError(c.file, c.t0 < v.nodes.front() ? "t0" : "t_final", 0,
+namespace {
+
+// [t0, t_final] inside the nodes [first, last] of the case's tables (from `source`).
+void checkSpan(const RunCase& c, double first, double last, const std::string& source) {
+  if (c.t0 < first || c.t_final > last)
+    throw InputError(c.file, c.t0 < first ? "t0" : "t_final", 0,
                      "[" + formatNumber(c.t0, 10) + ", " + formatNumber(c.t_final, 10) + "] s leaves the vehicle's time nodes [" +
-                         formatNumber(v.nodes.front(), 10) + ", " + formatNumber(v.nodes.back(), 10) + "] s (" + c.vehicle + ")");
+                         formatNumber(first, 10) + ", " + formatNumber(last, 10) + "] s (" + source + ")");
+}
+
+}  // namespace
+
+DataProgramResult runCaseDataProgram(const RunCase& c, int threads, bool span_only) {
+  if (!c.coefficient_file.empty()) {
+    CoefficientFile f = loadCoefficientsFor(c.coefficient_file, c.vehicle, c.variant);
+    checkSpan(c, f.data.trajectory.t.front(), f.data.trajectory.t.back(), c.coefficient_file);
+    return std::move(f.data);
+  }
+  const VehicleDescription v = readVehicleToml(c.vehicle);  // readRunCase resolved it against the case file
+  checkSpan(c, v.nodes.front(), v.nodes.back(), c.vehicle);
+  DataProgramOptions o;
+  o.threads = threads;
+  if (span_only && c.interp == Interp::Linear) o.t_begin = c.t0, o.t_end = c.t_final;  // a natural spline is global
   try {
-    return runDataProgram(v, c.variant);
+    return runDataProgram(v, c.variant, o);
   } catch (const std::domain_error& e) {
     throw InputError(c.vehicle, "", 0, e.what());
   }

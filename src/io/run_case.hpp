@@ -16,6 +16,7 @@ struct RunCase : SimCase {
   std::string file;        // the case file itself
   std::string vehicle;     // vehicle TOML, resolved against the case file's directory
   std::string aero_table;  // C_N(t, alpha), x_cp(t, alpha) CSV, resolved ("" = none)
+  std::string coefficient_file;  // of `lvsim data` (io/coefficient_file.hpp), resolved ("" = run the Data Program)
   WindCase wind;           // kind "none" = calm
 };
 
@@ -44,9 +45,12 @@ void checkRunLimits(const RunCase& c);
 // set-up the source built (trigger time and altitude, placeholder flag).
 WindAngleSource windAngleSource(const RunCase& c, WindSetup* resolved = nullptr);
 
-// The case's Data Program: the vehicle file read, the span checked against its time nodes (no
-// silent end-hold of the tables). Throws InputError naming the case or the vehicle file.
-DataProgramResult runCaseDataProgram(const RunCase& c);
+// The case's Data Program: read from its coefficient file (checked against the vehicle and variant
+// by content hash) or computed from the vehicle file on `threads` threads (<= 0: the machine's
+// cores; the same numbers for any count), with the span checked against the time nodes (no silent
+// end-hold of the tables). span_only: compute only the nodes covering [t0, t_final] (a run; trim
+// and linearize take every node), with linear interpolation (a natural spline is global: every node). Throws InputError naming the case, vehicle or coefficient file.
+DataProgramResult runCaseDataProgram(const RunCase& c, int threads = 0, bool span_only = false);
 
 // The case's problem on its Data Program (computed here, or beforehand by runCaseDataProgram and
 // shared, as a study does): buildProblem's errors as InputError naming the case or vehicle file

@@ -67,6 +67,8 @@ void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>
   std::string lines;
   for (const std::string& p : s.placeholders) lines += (lines.empty() ? "" : "\n") + p;
   prov["placeholders"] = lines;
+  prov["coefficient_file"] = s.run_case.coefficient_file;  // "" = the Data Program ran in memory
+  prov["coefficient_content_hash"] = s.data.content_hash;
 }
 
 void writeRunFile(const std::string& path, const RunSetup& s, const RunOutcome& run, ProvenanceAttrs prov) {

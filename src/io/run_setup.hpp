@@ -28,11 +28,14 @@ struct RunSetup : Problem {
 
 // Throws InputError naming the case or vehicle file on anything malformed or inconsistent.
 RunSetup buildRun(const RunCase& c);
-// The same on the case's Data Program computed beforehand (runCaseDataProgram).
+// The same on the case's Data Program computed beforehand (runCaseDataProgram: `lvsim run` computes
+// only the nodes of its span, a study shares one).
 RunSetup buildRun(const RunCase& c, const DataProgramResult& data);
 
 // The resolved wind trigger (wind.t_ref_resolved [s], wind.h_ref_resolved [m]; "nan" where the
-// case has none) into /config, the placeholder list into the root attribute `placeholders`.
+// case has none) into /config, the placeholder list into the root attribute `placeholders`, the
+// coefficient file and its content hash into `coefficient_file`, `coefficient_content_hash` ("" when
+// the Data Program ran in memory).
 void addResolvedAttributes(const RunSetup& s, std::map<std::string, std::string>& config, ProvenanceAttrs& prov);
 
 // The standard run file (docs/hdf5-schema.md) of a run of `s`: the record, statistics and status,

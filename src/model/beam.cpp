@@ -9,6 +9,10 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/SparseCholesky>
+#include <Spectra/MatOp/SparseSymMatProd.h>
+#include <Spectra/SymGEigsShiftSolver.h>
+
 #include "lvsim/model/table.hpp"
 
 namespace lvsim {
@@ -17,6 +21,11 @@ namespace {
 using Vec4 = Eigen::Matrix<double, 4, 1>;
 
 std::string num(double v) { return formatNumber(v, 10); }
+
+// Ritz pairs are accepted at a residual of 1e-15 of the Ritz value: at roundoff, so the modes are
+// those of a full eigendecomposition to ~1e-13 (the gaps between the lowest modes are O(1)).
+constexpr double kLanczosTol = 1e-15;
+constexpr const char* kEigenFailed = "bending: FE beam eigensolver failed (mu or EI out of range?)";
 
 // 4-point Gauss-Legendre on [-1, 1]: exact to degree 7, i.e. mu (linear) times two cubics.
 constexpr std::array<double, 4> kGaussX{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
@@ -97,6 +106,74 @@ std::vector<double> meshNodes(const BeamModel& b, int nElements) {
   return nodes;
 }
 
+
+// (K + sigma M)^-1 x for Spectra. K + sigma M is symmetric positive definite (sigma > 0, M > 0) and
+// banded (half-bandwidth 3: 4x4 element blocks on 2 DOFs per node), so a Cholesky factor in the
+// natural order has no fill outside the band: O(n) per solve. Its condition number grows like
+// (nElements)^4 (about 1e6 here); a double solve would carry that into the lowest eigenvalues
+// (measured: 1e-10 relative, the dense solver's error too), so factor and solve in long double,
+// which makes the operator accurate to about eps and the lowest eigenvalues to ~1e-13.
+class BandedShiftInvert {
+ public:
+  using Scalar = double;
+  using SpLD = Eigen::SparseMatrix<long double>;
+  BandedShiftInvert(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M)
+      : m_K(K.cast<long double>()), m_M(M.cast<long double>()), m_x(K.rows()) {}
+  Eigen::Index rows() const { return m_K.rows(); }
+  Eigen::Index cols() const { return m_K.cols(); }
+  // Spectra passes the shift sigma_s of (K - sigma_s M); here sigma_s = -sigma < 0.
+  void set_shift(double sigma_s) {
+    m_llt.compute(SpLD(m_K - static_cast<long double>(sigma_s) * m_M));
+    if (m_llt.info() != Eigen::Success) throw std::runtime_error("beam: K + sigma M is not positive definite");
+  }
+  void perform_op(const double* x, double* y) const {
+    m_x = Eigen::Map<const Eigen::VectorXd>(x, rows()).cast<long double>();
+    Eigen::Map<Eigen::VectorXd>(y, rows()) = m_llt.solve(m_x).cast<double>();
+  }
+
+ private:
+  SpLD m_K, m_M;
+  mutable Eigen::Matrix<long double, Eigen::Dynamic, 1> m_x;
+  Eigen::SimplicialLLT<SpLD, Eigen::Lower, Eigen::NaturalOrdering<int>> m_llt;
+};
+
+struct ShiftInvertModes {
+  Eigen::VectorXd values;   // lambda, ascending
+  Eigen::MatrixXd vectors;  // M-orthonormal, column j for values(j)
+};
+
+// The nev eigenpairs of K v = lambda M v nearest -sigma, i.e. the lowest ones (all lambda >= 0):
+// Lanczos (Spectra) on the shift-inverted operator, whose spectrum 1 / (lambda + sigma) falls off
+// like 1 / k^4 for a beam, so a small Krylov space converges to roundoff in one or two restarts.
+// Lanczos needs nev < n; a mesh that small (2 elements for 4 modes) is solved whole, densely.
+ShiftInvertModes allModes(const BeamMatrices& mat, double sigma, int nev) {
+  const Eigen::MatrixXd K(mat.K), M(mat.M);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(M, K + sigma * M);
+  if (es.info() != Eigen::Success) throw std::invalid_argument(kEigenFailed);
+  const Eigen::Index n = K.rows();
+  ShiftInvertModes out{Eigen::VectorXd(nev), Eigen::MatrixXd(n, nev)};
+  for (Eigen::Index j = 0; j < nev; ++j) {  // nu = 1 / (lambda + sigma) descending = lambda ascending
+    out.values(j) = 1.0 / es.eigenvalues()(n - 1 - j) - sigma;
+    out.vectors.col(j) = es.eigenvectors().col(n - 1 - j);
+  }
+  return out;
+}
+
+ShiftInvertModes lowestModes(const BeamMatrices& mat, double sigma, int nev) {
+  const Eigen::SparseMatrix<double>& K = mat.K;
+  const Eigen::SparseMatrix<double>& M = mat.M;
+  if (nev >= K.rows()) return allModes(mat, sigma, nev);
+  BandedShiftInvert op(K, M);
+  Spectra::SparseSymMatProd<double> Bop(M);
+  const Eigen::Index n = K.rows(), ncv = std::min<Eigen::Index>(n, std::max(4 * nev, 20));
+  Spectra::SymGEigsShiftSolver<BandedShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
+      solver(op, Bop, nev, ncv, -sigma);
+  solver.init();
+  solver.compute(Spectra::SortRule::LargestMagn, 1000, kLanczosTol, Spectra::SortRule::SmallestAlge);
+  if (solver.info() != Spectra::CompInfo::Successful) throw std::invalid_argument(kEigenFailed);
+  return {solver.eigenvalues(), solver.eigenvectors()};
+}
+
 }  // namespace
 
 void validateBeamModel(const BeamModel& b) {
@@ -157,8 +234,14 @@ BeamMatrices assembleBeam(const BeamModel& b, int nElements) {
   const std::size_t ne = static_cast<std::size_t>(nElements), ndof = 2 * (ne + 1);
   BeamMatrices out;
   out.nodes = meshNodes(b, nElements);
-  out.K = Eigen::MatrixXd::Zero(ndof, ndof);
-  out.M = Eigen::MatrixXd::Zero(ndof, ndof);
+  std::vector<Eigen::Triplet<double>> kt, mt;  // duplicates are summed, in insertion order
+  kt.reserve(16 * ne);
+  mt.reserve(16 * (ne + b.lumped.size()));
+  const auto add = [](std::vector<Eigen::Triplet<double>>& to, std::size_t e, const Eigen::Matrix4d& A) {
+    const int o = static_cast<int>(2 * e);
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) to.emplace_back(o + r, o + c, A(r, c));
+  };
   for (std::size_t e = 0; e < ne; ++e) {
     const double a = out.nodes[e], h = out.nodes[e + 1] - a;
     Eigen::Matrix4d Ke = Eigen::Matrix4d::Zero(), Me = Eigen::Matrix4d::Zero();
@@ -167,16 +250,21 @@ BeamMatrices assembleBeam(const BeamModel& b, int nElements) {
       Me += (w * mu(x)) * N * N.transpose();
       Ke += (w * EI(x)) * B * B.transpose();
     });
-    out.M.block<4, 4>(2 * e, 2 * e) += Me;
-    out.K.block<4, 4>(2 * e, 2 * e) += Ke;
+    add(mt, e, Me);
+    add(kt, e, Ke);
   }
   // A lumped mass adds (m w(x_p)^2 + I w'(x_p)^2) / 2 to the kinetic energy.
   for (const LumpedMass& p : b.lumped) {
     const std::size_t e = elementOf(out.nodes, p.x);
     const double a = out.nodes[e], h = out.nodes[e + 1] - a;
     const Vec4 N = hermite(p.x - a, h, 0), Np = hermite(p.x - a, h, 1);
-    out.M.block<4, 4>(2 * e, 2 * e) += p.m * N * N.transpose() + p.I * Np * Np.transpose();
+    add(mt, e, p.m * N * N.transpose() + p.I * Np * Np.transpose());
   }
+  const Eigen::Index n = static_cast<Eigen::Index>(ndof);
+  out.K.resize(n, n);
+  out.M.resize(n, n);
+  out.K.setFromTriplets(kt.begin(), kt.end());
+  out.M.setFromTriplets(mt.begin(), mt.end());
   return out;
 }
 
@@ -190,21 +278,20 @@ BeamModes computeBeamModes(const BeamModel& b, int nModes, int nElements) {
   const RigidProperties rp = rigidProperties(b);
   const Eigen::Index n = mat.K.rows();
   // K is singular (free-free), and the plain problem K v = lambda M v loses the low end to roundoff
-  // of order eps * lambda_max ~ eps * EI / (mu h^4). Solve the shifted inverse problem
-  // M v = nu (K + sigma M) v, lambda = 1 / nu - sigma, whose low end is accurate to ~eps * sigma, with
-  // sigma of the order of the first elastic eigenvalue (4.73^4 EI / (mu L^4) for a uniform beam).
+  // of order eps * lambda_max ~ eps * EI / (mu h^4). Shift-invert at -sigma instead,
+  // (K + sigma M)^-1 M v = nu v with lambda = 1 / nu - sigma, whose low end is accurate to ~eps * sigma,
+  // with sigma of the order of the first elastic eigenvalue (4.73^4 EI / (mu L^4) for a uniform beam).
   const double L = b.x.back() - b.x.front();
   double EIbar = 0;
   for (std::size_t k = 0; k + 1 < b.x.size(); ++k)
     EIbar += 0.5 * (b.EI[k] + b.EI[k + 1]) * (b.x[k + 1] - b.x[k]);
   const double sigma = 500.0 * (EIbar / L) / (rp.m / L * std::pow(L, 4));
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(mat.M, mat.K + sigma * mat.M);
-  if (es.info() != Eigen::Success) throw std::invalid_argument("bending: FE beam eigensolver failed (mu or EI out of range?)");
-  const auto lambda = [&](Eigen::Index j) { return 1.0 / es.eigenvalues()(n - 1 - j) - sigma; };
+  const ShiftInvertModes es = lowestModes(mat, sigma, nModes + 2);
+  const auto lambda = [&](Eigen::Index j) { return es.values(j); };
   // What is left is roundoff in K itself: the rigid Rayleigh quotients r^T K r / r^T M r carry about
   // eps * sum_i K_ii / m (deflection DOFs); the allowance is 10x that plus 1e-9 of the first elastic one.
   double sumKww = 0;
-  for (Eigen::Index k = 0; k < n; k += 2) sumKww += mat.K(k, k);
+  for (Eigen::Index k = 0; k < n; k += 2) sumKww += mat.K.coeff(k, k);
   const double tolRigid = 1e-9 * lambda(2) + 10 * std::numeric_limits<double>::epsilon() * sumKww / rp.m;
   if (std::abs(lambda(0)) > tolRigid || std::abs(lambda(1)) > tolRigid)
     throw std::runtime_error("beam: the two lowest eigenvalues (" + num(lambda(0)) + ", " + num(lambda(1)) +
@@ -218,7 +305,7 @@ BeamModes computeBeamModes(const BeamModel& b, int nModes, int nElements) {
   out.phi.resize(n, nModes);
   const Eigen::Index nose = n - 2;  // deflection DOF of the last node
   for (int i = 0; i < nModes; ++i) {
-    Eigen::VectorXd v = es.eigenvectors().col(n - 3 - i);
+    Eigen::VectorXd v = es.vectors.col(i + 2);
     const double vmax = v(Eigen::seq(0, Eigen::last, 2)).cwiseAbs().maxCoeff();
     if (std::abs(v(nose)) < 1e-8 * vmax)
       throw std::runtime_error("beam mode " + std::to_string(i + 1) +

@@ -2,6 +2,7 @@
 // Free-free Euler-Bernoulli beam bending modes by finite elements (2-node Hermite cubics).
 // Stations x are measured forward from the engine gimbal plane; the nose is x.back().
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <array>
 #include <vector>
 
@@ -29,7 +30,7 @@ struct RigidProperties {
 // Assembled global matrices; DOF 2k is deflection, 2k+1 slope, at node k (station nodes[k]).
 struct BeamMatrices {
   std::vector<double> nodes;  // nElements + 1 stations spanning [x.front(), x.back()], see assembleBeam
-  Eigen::MatrixXd K, M;       // stiffness (from EI) and consistent mass (mu plus lumped masses)
+  Eigen::SparseMatrix<double> K, M;  // stiffness (from EI), consistent mass (mu plus lumped masses); banded
 };
 
 struct BeamModes {
@@ -61,7 +62,9 @@ RigidProperties rigidProperties(const BeamModel& model);
 // Throws std::invalid_argument for bad input or fewer elements than segments.
 BeamMatrices assembleBeam(const BeamModel& model, int nElements);
 
-// First nModes elastic modes, normalised to unit nose deflection. Throws std::invalid_argument for bad
+// First nModes elastic modes, normalised to unit nose deflection: the nModes + 2 lowest eigenpairs of
+// K v = lambda M v by shift-invert Lanczos (Spectra) with a long-double banded Cholesky factor,
+// accurate to ~1e-13 relative (tests/test_beam.cpp compares a long-double dense eigendecomposition). Throws std::invalid_argument for bad
 // input or nModes < 1 or too few elements (2 * (nElements + 1) DOFs must hold 2 rigid + nModes modes),
 // std::runtime_error if the eigensolver fails, the two lowest eigenvalues are not rigid-body (~0), or
 // a mode has no nose deflection to normalise by.

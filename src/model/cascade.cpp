@@ -1,5 +1,6 @@
 #include "lvsim/model/cascade.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <stdexcept>
 #include <string>
@@ -8,9 +9,17 @@ namespace lvsim {
 
 namespace {
 
+// The elimination is carried in long double and each coefficient rounded once: at some nodes the
+// Q pivot A_ee A_se^-1 A_ss - A_es cancels to a few digits, and in double that rounding made the
+// cascade differ from the LU solve by up to 1e-11 of its componentwise error scale (measured on
+// the small test vehicle at t = 80 s; 2e-13 in long double, tests/io/test_data_program.cpp).
+using Real = long double;
+using RMat3 = Eigen::Matrix<Real, 3, 3>;
+using RVec3 = Eigen::Matrix<Real, 3, 1>;
+
 // The four 3x3 blocks left after eliminating beta'', Y'' and phi'' (notes §4, steps 1-3).
 struct Blocks {
-  Mat3 A_ee, A_es, A_se, A_ss;
+  RMat3 A_ee, A_es, A_se, A_ss;
 };
 
 double conditionNumber(const Mat3& A) {
@@ -28,62 +37,65 @@ CascadeCoefficients computeCascade(const Section2& c, bool locked) {
   out.locked = locked;
   auto& K = out.K;
   // Held on the stop the engine columns vanish: B_E = C_E = D_E = 0 in every closed form.
-  const double B_E = locked ? 0.0 : c.B_E, C_E = locked ? 0.0 : c.C_E;
-  const Vec3 D_E = locked ? Vec3::Zero() : c.D_E;
+  const Real B_E = locked ? 0.0 : c.B_E, C_E = locked ? 0.0 : c.C_E, L_E = c.L_E, J_E = c.J_E;
+  const RVec3 D_E = locked ? RVec3::Zero() : RVec3(c.D_E.cast<Real>());
+  const RVec3 K_E = c.K_E.cast<Real>(), Nbar_tl = c.Nbar_tl.cast<Real>();
 
-  const double kappa = 1.0 / (1.0 - B_E * c.L_E);
-  const double d = 1.0 + C_E * c.J_E * kappa;
-  const Vec3 e = c.G_E - D_E * c.J_E * kappa;
+  const Real kappa = 1.0L / (1.0L - B_E * L_E);
+  const Real d = 1.0L + C_E * J_E * kappa;
+  const RVec3 e = c.G_E.cast<Real>() - D_E * J_E * kappa;
+  const Real K130 = kappa * B_E * J_E;
 
-  K[86] = B_E * c.Nbar_E, K[87] = B_E * c.N_E, K[88] = B_E * c.P_E;
-  K[89] = C_E * c.Nbar_E, K[90] = C_E * c.N_E, K[91] = C_E * c.P_E;
+  K[86] = double(B_E) * c.Nbar_E, K[87] = double(B_E) * c.N_E, K[88] = double(B_E) * c.P_E;
+  K[89] = double(C_E) * c.Nbar_E, K[90] = double(C_E) * c.N_E, K[91] = double(C_E) * c.P_E;
   for (int i = 0; i < kModes; ++i) {
-    K[92 + 3 * i] = D_E(i) * c.Nbar_E, K[93 + 3 * i] = D_E(i) * c.N_E, K[94 + 3 * i] = D_E(i) * c.P_E;
-    K[102 + i] = D_E(i) * c.L_E * kappa;
+    const double D = static_cast<double>(D_E(i));
+    K[92 + 3 * i] = D * c.Nbar_E, K[93 + 3 * i] = D * c.N_E, K[94 + 3 * i] = D * c.P_E;
+    K[102 + i] = static_cast<double>(D_E(i) * L_E * kappa);
   }
-  K[101] = C_E * c.L_E * kappa;
-  K[105] = kappa;
-  K[123] = 1.0 / d;
-  K[130] = kappa * B_E * c.J_E;
+  K[101] = static_cast<double>(C_E * L_E * kappa);
+  K[105] = static_cast<double>(kappa);
+  K[123] = static_cast<double>(1.0L / d);
+  K[130] = static_cast<double>(K130);
 
-  Vec3 K124, K127, K131, K134;  // rows of the phi'' and Y'' back-substitution
+  RVec3 K124, K127, K131, K134;  // rows of the phi'' and Y'' back-substitution
   for (int k = 0; k < 3; ++k) {
-    K124(k) = C_E * c.K_E(k) * kappa / d;
-    K127(k) = (c.Nbar_rl(k) - C_E * c.L_E * kappa * c.Nbar_tl(k)) / d;
-    K131(k) = kappa * B_E * c.K_E(k);
-    K134(k) = kappa * c.Nbar_tl(k);
-    K[124 + k] = K124(k), K[127 + k] = K127(k), K[131 + k] = K131(k), K[134 + k] = K134(k);
-    K[108 + k] = e(k) * K[123];
-    K[111 + k] = (c.Ubar_sl(k) + K[130]) * K[123];
+    K124(k) = C_E * K_E(k) * kappa / d;
+    K127(k) = (Real(c.Nbar_rl(k)) - C_E * L_E * kappa * Nbar_tl(k)) / d;
+    K131(k) = kappa * B_E * K_E(k);
+    K134(k) = kappa * Nbar_tl(k);
+    K[124 + k] = double(K124(k)), K[127 + k] = double(K127(k)), K[131 + k] = double(K131(k)), K[134 + k] = double(K134(k));
+    K[108 + k] = static_cast<double>(e(k) / d);
+    K[111 + k] = static_cast<double>((Real(c.Ubar_sl(k)) + K130) / d);
   }
-  const Vec3 u = c.Ubar_sl.array() + K[130];
-  const Vec3 ones = Vec3::Ones();
+  const RVec3 u = c.Ubar_sl.cast<Real>().array() + K130;
+  const RVec3 ones = RVec3::Ones();
 
   Blocks b;
-  b.A_ee = Mat3::Identity() - kappa * D_E * c.K_E.transpose() - e * K124.transpose();
-  b.A_es = c.Nbar_bl + kappa * c.L_E * D_E * c.Nbar_tl.transpose() - e * K127.transpose();
-  b.A_se = c.Gbar_sl + ones * K131.transpose() - u * K124.transpose();
-  b.A_ss = Mat3::Identity() - ones * K134.transpose() - u * K127.transpose();
+  b.A_ee = RMat3::Identity() - kappa * D_E * K_E.transpose() - e * K124.transpose();
+  b.A_es = c.Nbar_bl.cast<Real>() + kappa * L_E * D_E * Nbar_tl.transpose() - e * K127.transpose();
+  b.A_se = c.Gbar_sl.cast<Real>() + ones * K131.transpose() - u * K124.transpose();
+  b.A_ss = RMat3::Identity() - ones * K134.transpose() - u * K127.transpose();
 
-  out.cond_A_se = conditionNumber(b.A_se);
+  out.cond_A_se = conditionNumber(b.A_se.cast<double>());
   if (!std::isfinite(out.cond_A_se) || out.cond_A_se > 1e12)
     throw std::domain_error("slosh-station pivot matrix A_se is singular (cond = " +
                             std::to_string(out.cond_A_se) + ") at t = " + std::to_string(c.t) + " s");
-  const Mat3 A_se_inv = b.A_se.inverse();
-  const Mat3 Keta = -A_se_inv * b.A_ss;  // B.30, row = mode i
-  const Mat3 Kslosh = b.A_ee * A_se_inv; // B.26-B.28
-  const Mat3 Qm_inv = b.A_ee * A_se_inv * b.A_ss - b.A_es;
-  if (conditionNumber(Qm_inv) > 1e14)
+  const RMat3 A_se_inv = b.A_se.inverse();
+  const RMat3 Keta = -A_se_inv * b.A_ss;  // B.30, row = mode i
+  const RMat3 Kslosh = b.A_ee * A_se_inv; // B.26-B.28
+  const RMat3 Qm_inv = b.A_ee * A_se_inv * b.A_ss - b.A_es;
+  if (conditionNumber(Qm_inv.cast<double>()) > 1e14)
     throw std::domain_error("cascade Q matrix is singular at t = " + std::to_string(c.t) + " s");
-  const Mat3 Qm = Qm_inv.inverse();
+  const RMat3 Qm = Qm_inv.inverse();
 
   const int etaK[3][3] = {{106, 107, 67}, {68, 69, 70}, {71, 72, 73}};  // notes E25
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      K[etaK[i][j]] = Keta(i, j);
-      K[114 + 3 * i + j] = Kslosh(i, j);
-      out.C(j, i) = -A_se_inv(i, j);
-      out.Q[1 + 3 * j + i] = Qm(i, j);  // column-major
+      K[etaK[i][j]] = static_cast<double>(Keta(i, j));
+      K[114 + 3 * i + j] = static_cast<double>(Kslosh(i, j));
+      out.C(j, i) = -static_cast<double>(A_se_inv(i, j));
+      out.Q[1 + 3 * j + i] = static_cast<double>(Qm(i, j));  // column-major
     }
   for (int k = 0; k < 3; ++k) {
     K[137 + k] = c.Y_a(k);

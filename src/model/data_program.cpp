@@ -1,9 +1,12 @@
 #include "lvsim/model/data_program.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 
 #include "lvsim/model/beam.hpp"
 #include "lvsim/model/slosh.hpp"
@@ -69,9 +72,11 @@ ModeShapeSet directModes(const BendingSpec& b, double t) {
   return m;
 }
 
-// The structure plus the liquid columns at t. Each liquid surface is a step in mu, represented by
-// a linear ramp over kStep metres (the beam model takes piecewise-linear distributions).
+// Each liquid surface is a step in mu, represented by a linear ramp over kStep metres (the beam
+// model takes piecewise-linear distributions).
 constexpr double kStep = 1e-4;
+
+}  // namespace
 
 BeamModel beamModelAt(const VehicleDescription& v, double t) {
   const BendingSpec& b = v.bending;
@@ -103,6 +108,8 @@ BeamModel beamModelAt(const VehicleDescription& v, double t) {
   for (const LumpedMassSpec& l : b.lumped) m.lumped.push_back({l.x, l.mass, l.inertia});
   return m;
 }
+
+namespace {
 
 ModeShapeSet beamModes(const VehicleDescription& v, const BeamModel& model) {
   const BeamModes bm = computeBeamModes(model, 3, v.bending.elements);
@@ -346,36 +353,100 @@ PhysicalPoint evaluatePhysicalPoint(const VehicleDescription& v, double t, ModeS
   return p;
 }
 
-DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant) {
+namespace {
+
+struct NodeResult {
+  PhysicalPoint p;
+  ModeShapeSet modes;
+  Section2 c;
+  CascadeCoefficients free, locked;
+  NodeDiagnostics d;
+  std::string cascade_error;  // this node's cascade failure ("" if none)
+};
+
+NodeResult computeNode(const VehicleDescription& v, Variant variant, double t) {
+  NodeResult n;
+  try {
+    n.p = evaluatePhysicalPoint(v, t, &n.modes);
+  } catch (const std::invalid_argument& e) {
+    throw std::domain_error(std::string(e.what()) + " at " + at(t));
+  }
+  n.c = computeSection2(n.p, variant);
+  requireFinite(n.c);
+  try {  // the cascade serves the RKG path and the listing; the LU path runs without it
+    n.free = computeCascade(n.c, false), n.locked = computeCascade(n.c, true);
+    requireFinite(n.free, false, t);
+    requireFinite(n.locked, true, t);
+  } catch (const std::domain_error& e) {
+    n.cascade_error = e.what();
+    n.free = n.locked = CascadeCoefficients{};
+    n.free.cond_A_se = n.locked.cond_A_se = std::numeric_limits<double>::infinity();
+  }
+  n.d = diagnose(n.c, variant, n.free, n.locked);
+  return n;
+}
+
+// Indices [lo, hi] of the nodes covering [t_begin, t_end]: the last node at or before t_begin to
+// the first at or after t_end (all nodes when the window reaches past both ends).
+std::pair<std::size_t, std::size_t> nodeWindow(const std::vector<double>& nodes, double t_begin, double t_end) {
+  std::size_t lo = 0, hi = nodes.size() - 1;
+  while (lo + 1 < nodes.size() && nodes[lo + 1] <= t_begin) ++lo;
+  while (hi > lo && nodes[hi - 1] >= t_end) --hi;
+  return {lo, hi};
+}
+
+// Every node on `threads` workers taking the next node index from a shared counter. Each node is
+// computed by the same code from the same inputs whichever worker takes it, and lands in its own
+// slot, so the result is bitwise the same for every thread count. The first failure in node order
+// is rethrown, as a sequential loop would report it.
+std::vector<NodeResult> computeNodes(const VehicleDescription& v, Variant variant, const std::vector<double>& times,
+                                     int threads) {
+  std::vector<NodeResult> out(times.size());
+  std::vector<std::exception_ptr> errors(times.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&]() {
+    for (std::size_t i; (i = next.fetch_add(1)) < times.size();) {
+      try {
+        out[i] = computeNode(v, variant, times[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t n_workers = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), times.size());
+  std::vector<std::thread> pool;
+  for (std::size_t k = 1; k < n_workers; ++k) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+}  // namespace
+
+int defaultThreadCount() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+DataProgramResult runDataProgram(const VehicleDescription& v, Variant variant, const DataProgramOptions& o) {
   DataProgramResult r;
   r.variant = variant;
   collectPlaceholders(v, r.placeholders);
-  for (double t : v.nodes) {
-    PhysicalPoint p;
-    ModeShapeSet modes;
-    try {
-      p = evaluatePhysicalPoint(v, t, &modes);
-    } catch (const std::invalid_argument& e) {
-      throw std::domain_error(std::string(e.what()) + " at " + at(t));
-    }
-    const Section2 c = computeSection2(p, variant);
-    requireFinite(c);
-    CascadeCoefficients f, l;
-    try {  // the cascade serves the RKG path and the listing; the LU path runs without it
-      f = computeCascade(c, false), l = computeCascade(c, true);
-      requireFinite(f, false, t);
-      requireFinite(l, true, t);
-    } catch (const std::domain_error& e) {
-      if (r.cascade_error.empty()) r.cascade_error = e.what();
-      f = l = CascadeCoefficients{};
-      f.cond_A_se = l.cond_A_se = std::numeric_limits<double>::infinity();
-    }
-    r.diagnostics.push_back(diagnose(c, variant, f, l));
-    r.points.push_back(p);
-    r.modes.push_back(std::move(modes));
-    r.coefficients.push_back(c);
-    r.cascade_free.push_back(f);
-    r.cascade_locked.push_back(l);
+  TrajectoryColumns& tr = r.trajectory;
+  for (double t : v.nodes) {  // as evaluatePhysicalPoint takes them
+    tr.t.push_back(t), tr.altitude.push_back(v.altitude(t)), tr.V.push_back(v.V(t)), tr.mach.push_back(v.mach(t));
+    tr.q.push_back(v.q(t)), tr.chi_c.push_back(v.chi_c(t));
+  }
+  const auto [lo, hi] = nodeWindow(v.nodes, o.t_begin, o.t_end);
+  const std::vector<double> times(v.nodes.begin() + static_cast<std::ptrdiff_t>(lo),
+                                  v.nodes.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+  for (NodeResult& n : computeNodes(v, variant, times, o.threads > 0 ? o.threads : defaultThreadCount())) {
+    if (r.cascade_error.empty()) r.cascade_error = n.cascade_error;
+    r.points.push_back(n.p);
+    r.modes.push_back(std::move(n.modes));
+    r.coefficients.push_back(n.c);
+    r.cascade_free.push_back(n.free);
+    r.cascade_locked.push_back(n.locked);
+    r.diagnostics.push_back(n.d);
   }
   return r;
 }

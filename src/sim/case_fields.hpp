@@ -163,11 +163,14 @@ void visitAeroFields(V& v, Aero& a) {
   v.number({"v_floor", "m/s", "floor of V in alpha = phi - Y'/V + alpha_w"}, a.v_floor, Range::positive);
 }
 
-// The top-level choices (the vehicle file, t0 and t_final are read by the reader).
+// The top-level choices (the vehicle file, t0 and t_final are read by the reader; it resolves the
+// coefficient file's path). Case: RunCase.
 template <class V, class Case>
 void visitTopFields(V& v, Case& c) {
   v.choice({"variant", "1", "Section 2 variant (E3/E4)"}, c.variant, variantNames());
   v.choice({"interp", "1", "coefficient interpolation in time"}, c.interp, interpNames());
+  v.text({"coefficient_file", "1", "coefficient file of lvsim data for the vehicle and variant (absent: computed)"},
+         c.coefficient_file);
 }
 
 // [output]

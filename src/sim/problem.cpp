@@ -6,12 +6,8 @@
 namespace lvsim {
 
 ReferenceTrajectory trajectoryOf(const DataProgramResult& r) {
-  std::vector<double> t, h, V, M, q, chi;
-  for (const PhysicalPoint& p : r.points) {
-    t.push_back(p.t), h.push_back(p.altitude), V.push_back(p.V), M.push_back(p.mach), q.push_back(p.q);
-    chi.push_back(p.chi_c);
-  }
-  return ReferenceTrajectory::fromColumns(t, h, V, M, q, chi);
+  const TrajectoryColumns& c = r.trajectory;
+  return ReferenceTrajectory::fromColumns(c.t, c.altitude, c.V, c.mach, c.q, c.chi_c);
 }
 
 namespace {
@@ -21,10 +17,10 @@ namespace {
 Table1D windAngle(const WindAngleSource& wind, const DataProgramResult& r, std::string& description) {
   if (!wind) {
     description = "calm";
-    return Table1D({r.points.front().t}, {0.0});
+    return Table1D({r.coefficients.front().t}, {0.0});
   }
   std::vector<double> times;
-  for (const PhysicalPoint& p : r.points) times.push_back(p.t);
+  for (const Section2& c : r.coefficients) times.push_back(c.t);
   return wind(trajectoryOf(r), times, description);
 }
 

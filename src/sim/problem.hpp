@@ -44,7 +44,7 @@ struct Problem {
   std::string wind_description;
 };
 
-// The reference trajectory the wind angle is evaluated along: the Data Program's nodes.
+// The reference trajectory the wind angle is evaluated along: the vehicle's nodes (r.trajectory).
 ReferenceTrajectory trajectoryOf(const DataProgramResult& r);
 
 // Throws CaseError on anything inconsistent; the wind source's own exceptions pass through.

@@ -28,10 +28,15 @@ RunCase smallCase(SolverKind solver, RkgCoefficients coefficients) {
   return c;
 }
 
+// Adams (orders up to 12) at rtol 1e-13: against RKG's own Richardson extrapolant at 62.5 us it errs
+// by <= 1.4e-10 of the scale below; BDF at the same rtol by up to 2.7e-9 (in eta_3_dot, the fastest
+// mode), which depends on the tables' last bits and bent the finest ratio to 3.78 once
+// (docs/performance.md, Data Program).
 Eigen::VectorXd cvodeReference(const RunCase& c) {
   Problem s = buildCaseProblem(c);
   CvodeOptions o;
   o.rtol = 1e-13, o.atol = 1e-16, o.jacobian = JacobianKind::analytic, o.max_steps = 1000000;
+  o.method = CvodeMethod::adams, o.stald = false;
   DriverOptions d;
   d.t0 = c.t0, d.t_final = c.t_final;
   const HybridResult r = runHybridCvode(*s.model, s.y0, o, d);
@@ -66,7 +71,7 @@ TEST(RunRkg, CascadeVehicleConvergesAtFourthOrder) {
     std::printf("dt %-10g error %-12.4e order %.3f\n", 0.008 / std::pow(2, n), err[n], order);
     EXPECT_NEAR(order, 4.0, 0.15) << "level " << n;
   }
-  // The reference (rtol 1e-13) errs by ~1e-11 of the scale; at rtol 1e-12 its error already bent
-  // the finest ratio to 3.6. The finest RKG error must stay well above it for the ratio to count.
+  // The reference errs by ~1e-10 of the scale (see cvodeReference). The finest RKG error must stay
+  // well above it for the ratio to count.
   EXPECT_GT(err.back(), 1e-10);
 }

@@ -7,6 +7,7 @@
 #include "lvsim/io/vehicle_toml.hpp"
 #include "lvsim/model/data_program.hpp"
 #include "support/accuracy.hpp"
+#include "support/dense_modes.hpp"
 #include "support/random_point.hpp"
 
 using namespace lvsim;
@@ -103,4 +104,12 @@ TEST(SaturnV, CascadeEqualsMassMatrixAtEveryNode) {
       for (int i = 0; i < kDof; ++i) ASSERT_LE(std::abs(a(i) - b(i)), 1e-12 * scale(i)) << "t " << c.t << " dof " << i;
     }
   }
+}
+
+// The reference vehicle's beam models (120 elements, full tanks, mid-flight, burnout): the
+// shift-invert Lanczos modes equal a dense long-double decomposition to 1e-12.
+TEST(SaturnV, LanczosModesEqualDenseLongDoubleModes) {
+  const VehicleDescription v = readVehicleToml(std::string(LVSIM_SOURCE_DIR) + "/configs/saturn_v_as506.toml");
+  for (double t : {v.nodes.front(), v.nodes[v.nodes.size() / 2], v.nodes.back()})
+    test::expectModesMatchDenseLongDouble(beamModelAt(v, t), v.bending.elements, "t = " + std::to_string(t));
 }

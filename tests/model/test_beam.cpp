@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "lvsim/model/beam.hpp"
+#include "support/dense_modes.hpp"
 #include "support/quadrature.hpp"
 
 using lvsim::BeamModel;
@@ -337,4 +338,12 @@ TEST(Beam, DrainingColumnGivesSmoothFrequencies) {
   for (int k = 1; k + 1 < n; ++k) d2.push_back(w[k + 1] - 2 * w[k] + w[k - 1]);
   const double mean = std::accumulate(d2.begin(), d2.end(), 0.0) / static_cast<double>(d2.size());
   for (std::size_t k = 0; k < d2.size(); ++k) EXPECT_NEAR(d2[k] / mean, 1, 0.1) << "k " << k + 1;
+}
+
+// The shift-invert Lanczos modes equal a dense long-double decomposition of the same matrices
+// (tests/support/dense_modes.hpp; the vehicles' beam models: tests/io/test_beam_modes.cpp).
+TEST(Beam, LanczosModesEqualDenseLongDoubleModes) {
+  lvsim::test::expectModesMatchDenseLongDouble(irregularBeam(), 60, "irregular beam, 60 elements");
+  lvsim::test::expectModesMatchDenseLongDouble(irregularBeam(), 120, "irregular beam, 120 elements");
+  lvsim::test::expectModesMatchDenseLongDouble(uniformBeam(), 2, "uniform beam, 2 elements");
 }
