@@ -138,6 +138,7 @@ if(LVSIM_BUILD_TESTS)
   # or flight, many runs) and package (install + examples/). The sanitizer pass
   # (scripts/test.sh --sanitize) builds without the slow and package tests (LVSIM_SLOW_TESTS=OFF).
   set(LVSIM_SLOW_TESTS_LIST test_trim_reference test_arkode test_saturn_v check_study check_study_reference check_study_stiffness
+      check_coefficients_reference
       check_cross_validation)
   # lvsim_label(NAME KIND OUT): OUT = the test's label, or "" if it is not built in this configuration.
   function(lvsim_label name kind out)

@@ -3,7 +3,7 @@
 # Idempotent: packages already present are left alone; needs root (or sudo).
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config
-      libsundials-dev libeigen3-dev libsuitesparse-dev libcli11-dev
+      libsundials-dev libeigen3-dev libspectra-dev libsuitesparse-dev libcli11-dev
       libhdf5-dev hdf5-tools libtomlplusplus-dev googletest libgtest-dev libbenchmark-dev
       clang libclang-rt-14-dev ccache
       python3-h5py python3-numpy python3-matplotlib python3-xarray python3-h5netcdf python3-netcdf4

@@ -16,7 +16,6 @@ struct RunCase : SimCase {
   std::string file;        // the case file itself
   std::string vehicle;     // vehicle TOML, resolved against the case file's directory
   std::string aero_table;  // C_N(t, alpha), x_cp(t, alpha) CSV, resolved ("" = none)
-  std::string coefficient_file;  // of `lvsim data` (io/coefficient_file.hpp), resolved ("" = run the Data Program)
   WindCase wind;           // kind "none" = calm
 };
 

@@ -9,8 +9,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/SparseCholesky>
-#include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 
 #include "lvsim/model/table.hpp"
@@ -107,34 +105,92 @@ std::vector<double> meshNodes(const BeamModel& b, int nElements) {
 }
 
 
-// (K + sigma M)^-1 x for Spectra. K + sigma M is symmetric positive definite (sigma > 0, M > 0) and
-// banded (half-bandwidth 3: 4x4 element blocks on 2 DOFs per node), so a Cholesky factor in the
-// natural order has no fill outside the band: O(n) per solve. Its condition number grows like
-// (nElements)^4 (about 1e6 here); a double solve would carry that into the lowest eigenvalues
-// (measured: 1e-10 relative, the dense solver's error too), so factor and solve in long double,
-// which makes the operator accurate to about eps and the lowest eigenvalues to ~1e-13.
-class BandedShiftInvert {
+// Half-bandwidth of the assembled matrices: 4x4 element blocks on 2 DOFs per node.
+constexpr int kBand = 3;
+
+// A symmetric banded matrix by its lower band: band(i, k) = A(i, i - k), k = 0..kBand.
+template <class T>
+using LowerBand = Eigen::Matrix<T, Eigen::Dynamic, kBand + 1, Eigen::RowMajor>;
+
+LowerBand<double> lowerBand(const Eigen::SparseMatrix<double>& A) {
+  LowerBand<double> band = LowerBand<double>::Zero(A.rows(), kBand + 1);
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
+      if (it.row() >= it.col()) band(it.row(), it.row() - it.col()) = it.value();
+  return band;
+}
+
+// M x for Spectra (the B operator): O(n kBand) on the band.
+class BandedSymProduct {
  public:
   using Scalar = double;
-  using SpLD = Eigen::SparseMatrix<long double>;
-  BandedShiftInvert(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M)
-      : m_K(K.cast<long double>()), m_M(M.cast<long double>()), m_x(K.rows()) {}
-  Eigen::Index rows() const { return m_K.rows(); }
-  Eigen::Index cols() const { return m_K.cols(); }
-  // Spectra passes the shift sigma_s of (K - sigma_s M); here sigma_s = -sigma < 0.
-  void set_shift(double sigma_s) {
-    m_llt.compute(SpLD(m_K - static_cast<long double>(sigma_s) * m_M));
-    if (m_llt.info() != Eigen::Success) throw std::runtime_error("beam: K + sigma M is not positive definite");
-  }
+  explicit BandedSymProduct(const Eigen::SparseMatrix<double>& M) : m_band(lowerBand(M)) {}
+  Eigen::Index rows() const { return m_band.rows(); }
+  Eigen::Index cols() const { return m_band.rows(); }
   void perform_op(const double* x, double* y) const {
-    m_x = Eigen::Map<const Eigen::VectorXd>(x, rows()).cast<long double>();
-    Eigen::Map<Eigen::VectorXd>(y, rows()) = m_llt.solve(m_x).cast<double>();
+    const Eigen::Index n = rows();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double s = m_band(i, 0) * x[i];
+      for (int k = 1; k <= kBand && k <= i; ++k) s += m_band(i, k) * x[i - k];
+      for (int k = 1; k <= kBand && i + k < n; ++k) s += m_band(i + k, k) * x[i + k];
+      y[i] = s;
+    }
   }
 
  private:
-  SpLD m_K, m_M;
+  LowerBand<double> m_band;
+};
+
+// (K + sigma M)^-1 x for Spectra. K + sigma M is symmetric positive definite (sigma > 0, M > 0) and
+// banded, so its Cholesky factor has no fill outside the band: O(n kBand^2) to factor, O(n kBand)
+// per solve. Its condition number grows like (nElements)^4 (about 1e6 for 120 elements); a double
+// solve would carry that into the lowest eigenvalues (measured: 1e-10 relative, the dense
+// solver's error too), so factor and solve in long double, which makes the operator accurate to
+// about eps and the lowest eigenvalues to ~1e-13 (tests/support/dense_modes.hpp).
+class BandedShiftInvert {
+ public:
+  using Scalar = double;
+  BandedShiftInvert(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M)
+      : m_K(lowerBand(K).cast<long double>()), m_M(lowerBand(M).cast<long double>()), m_x(K.rows()) {}
+  Eigen::Index rows() const { return m_K.rows(); }
+  Eigen::Index cols() const { return m_K.rows(); }
+  // Spectra passes the shift sigma_s of (K - sigma_s M); here sigma_s = -sigma < 0. Factors
+  // K - sigma_s M = L L^T in place of the band (L(i, i - k) = m_L(i, k)).
+  void set_shift(double sigma_s) {
+    m_L = m_K - static_cast<long double>(sigma_s) * m_M;
+    const Eigen::Index n = rows();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (int k = kBand; k >= 1; --k) {  // L(i, j), j = i - k, from the row's earlier entries
+        if (k > i) continue;
+        const Eigen::Index j = i - k;
+        long double s = m_L(i, k);
+        for (int m = 1; m <= kBand - k && m <= j; ++m) s -= m_L(i, k + m) * m_L(j, m);
+        m_L(i, k) = s / m_L(j, 0);
+      }
+      long double d = m_L(i, 0);
+      for (int k = 1; k <= kBand && k <= i; ++k) d -= m_L(i, k) * m_L(i, k);
+      if (!(d > 0)) throw std::invalid_argument("bending: K + sigma M is not positive definite (mu or EI out of range?)");
+      m_L(i, 0) = std::sqrt(d);
+    }
+  }
+  void perform_op(const double* x, double* y) const {
+    const Eigen::Index n = rows();
+    for (Eigen::Index i = 0; i < n; ++i) {  // L z = x
+      long double s = x[i];
+      for (int k = 1; k <= kBand && k <= i; ++k) s -= m_L(i, k) * m_x(i - k);
+      m_x(i) = s / m_L(i, 0);
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {  // L^T y = z
+      long double s = m_x(i);
+      for (int k = 1; k <= kBand && i + k < n; ++k) s -= m_L(i + k, k) * m_x(i + k);
+      m_x(i) = s / m_L(i, 0);
+      y[i] = static_cast<double>(m_x(i));
+    }
+  }
+
+ private:
+  LowerBand<long double> m_K, m_M, m_L;
   mutable Eigen::Matrix<long double, Eigen::Dynamic, 1> m_x;
-  Eigen::SimplicialLLT<SpLD, Eigen::Lower, Eigen::NaturalOrdering<int>> m_llt;
 };
 
 struct ShiftInvertModes {
@@ -145,7 +201,8 @@ struct ShiftInvertModes {
 // The nev eigenpairs of K v = lambda M v nearest -sigma, i.e. the lowest ones (all lambda >= 0):
 // Lanczos (Spectra) on the shift-inverted operator, whose spectrum 1 / (lambda + sigma) falls off
 // like 1 / k^4 for a beam, so a small Krylov space converges to roundoff in one or two restarts.
-// Lanczos needs nev < n; a mesh that small (2 elements for 4 modes) is solved whole, densely.
+// Lanczos needs nev < n; a mesh that small is solved whole, densely. ncv = 12 Krylov vectors for the
+// 5 wanted pairs converge to the tolerance in 2 restarts (17 operator applications per node).
 ShiftInvertModes allModes(const BeamMatrices& mat, double sigma, int nev) {
   const Eigen::MatrixXd K(mat.K), M(mat.M);
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(M, K + sigma * M);
@@ -164,9 +221,9 @@ ShiftInvertModes lowestModes(const BeamMatrices& mat, double sigma, int nev) {
   const Eigen::SparseMatrix<double>& M = mat.M;
   if (nev >= K.rows()) return allModes(mat, sigma, nev);
   BandedShiftInvert op(K, M);
-  Spectra::SparseSymMatProd<double> Bop(M);
-  const Eigen::Index n = K.rows(), ncv = std::min<Eigen::Index>(n, std::max(4 * nev, 20));
-  Spectra::SymGEigsShiftSolver<BandedShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
+  BandedSymProduct Bop(M);
+  const Eigen::Index n = K.rows(), ncv = std::min<Eigen::Index>(n, std::max(2 * nev, 12));
+  Spectra::SymGEigsShiftSolver<BandedShiftInvert, BandedSymProduct, Spectra::GEigsMode::ShiftInvert>
       solver(op, Bop, nev, ncv, -sigma);
   solver.init();
   solver.compute(Spectra::SortRule::LargestMagn, 1000, kLanczosTol, Spectra::SortRule::SmallestAlge);

@@ -164,7 +164,7 @@ void visitAeroFields(V& v, Aero& a) {
 }
 
 // The top-level choices (the vehicle file, t0 and t_final are read by the reader; it resolves the
-// coefficient file's path). Case: RunCase.
+// coefficient file's path).
 template <class V, class Case>
 void visitTopFields(V& v, Case& c) {
   v.choice({"variant", "1", "Section 2 variant (E3/E4)"}, c.variant, variantNames());

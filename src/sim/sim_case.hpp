@@ -27,6 +27,9 @@ struct SimCase {
   Variant variant = Variant::Resolved;
   Interp interp = Interp::Linear;   // coefficient interpolation in time
   double t0 = 0, t_final = 0;       // s
+  // The Data Program's tables from this file of `lvsim data` ("" = computed from the vehicle); io
+  // reads and checks it (io/coefficient_file.hpp), the simulation gets the tables either way.
+  std::string coefficient_file;
 
   ControlConfig control;            // option, F_N, filter constants, gain schedule, z_I, E8 form
   StopConfig stop;                  // beta_max, impact law, release hysteresis, enabled

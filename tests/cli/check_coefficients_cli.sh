@@ -26,6 +26,15 @@ diff <(dump "$tmp/c1.h5") <(dump "$tmp/c2.h5") > "$tmp/diff.txt" || { head "$tmp
 dump "$tmp/c1.h5" | grep -q 'ATTRIBUTE "content_hash"' || fail "no content_hash in the dump"
 echo "data: -j 1 and -j 2 identical"
 
+# The same coefficients as the previous Data Program (dense double eigensolver). That reference's
+# own modes err by 4.4e-11 (vectors) and 3.0e-11 (eigenvalues) on this vehicle against a
+# long-double dense decomposition (the Lanczos modes by 3e-14, tests/io/test_beam_modes.cpp), so
+# its coefficients, products of up to four mode values, err by up to ~2e-10 of their peak: bound
+# 5e-10 (measured 1.2e-10). The cascade eliminations amplify that by up to cond(A_se) <= 108 on
+# this vehicle: bound 2e-8 (measured 6e-10). Closer agreement would be agreement with its error.
+$py "$src/tests/support/same_coefficients.py" "$tmp/c1.h5" "$src/tests/data/reference/coeffs_dense_small.h5" 5e-10 2e-8 \
+  || fail "coefficients differ from the previous Data Program's beyond its own error"
+
 "$lvsim" run "$case" -o "$tmp/mem.h5" > /dev/null || fail "run in memory"
 "$lvsim" run "$case" --coefficients "$tmp/c1.h5" -o "$tmp/file.h5" > /dev/null || fail "run from --coefficients"
 { echo "coefficient_file = \"$tmp/c1.h5\""; cat "$case"; } > "$tmp/case_key.toml"

@@ -10,6 +10,7 @@
 
 #include "lvsim/io/coefficient_file.hpp"
 #include "lvsim/io/errors.hpp"
+#include "lvsim/io/output_provenance.hpp"
 #include "lvsim/io/vehicle_toml.hpp"
 
 using namespace lvsim;
@@ -75,6 +76,7 @@ TEST(CoefficientFile, RoundTripIsBitwise) {
 // else: a copy of the inputs in another directory has the same hash; one more byte in a
 // referenced file changes it.
 TEST(CoefficientFile, ContentHashFollowsTheInputs) {
+  const std::string kVehicle = std::string(LVSIM_SOURCE_DIR) + "/configs/saturn_v_as506.toml";  // has table files
   const fs::path dir = fs::temp_directory_path() / "lvsim_test_hash";
   fs::remove_all(dir);
   fs::create_directories(dir);
