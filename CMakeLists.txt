@@ -38,6 +38,8 @@ endif()
 
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Spectra 1.0 REQUIRED)  # header-only: the lowest beam modes by shift-invert Lanczos
+find_package(Threads REQUIRED)      # the Data Program computes its nodes on a thread pool
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
@@ -63,7 +65,8 @@ file(GLOB LVSIM_MODEL_SRC CONFIGURE_DEPENDS src/model/*.cpp)
 add_library(lvsim_model STATIC ${LVSIM_MODEL_SRC})
 target_include_directories(lvsim_model PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen)
+# Spectra is used inside beam.cpp only (header-only): not part of the installed interface.
+target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:Spectra::Spectra>)
 
 # Solvers: integration (SUNDIALS CVODE, KLU, RKG); knows nothing of file formats.
 file(GLOB LVSIM_SOLVERS_SRC CONFIGURE_DEPENDS src/solvers/*.cpp)
@@ -135,6 +138,7 @@ if(LVSIM_BUILD_TESTS)
   # or flight, many runs) and package (install + examples/). The sanitizer pass
   # (scripts/test.sh --sanitize) builds without the slow and package tests (LVSIM_SLOW_TESTS=OFF).
   set(LVSIM_SLOW_TESTS_LIST test_trim_reference test_arkode test_saturn_v check_study check_study_reference check_study_stiffness
+      check_coefficients_reference
       check_cross_validation)
   # lvsim_label(NAME KIND OUT): OUT = the test's label, or "" if it is not built in this configuration.
   function(lvsim_label name kind out)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "lvsim/io/case_schema.hpp"
+#include "lvsim/io/coefficient_file.hpp"
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/input_limits.hpp"
 #include "lvsim/io/number.hpp"
@@ -327,6 +328,7 @@ RunCase readRunCase(const std::string& file) {
   const FieldReader top(root);
   visitCaseTopFields(top, rc);
   requireNamedFile(root, "vehicle", rc.vehicle);
+  if (!rc.coefficient_file.empty()) requireNamedFile(root, "coefficient_file", rc.coefficient_file);
   checkTimes(root, rc);
   readSolver(optionalSection(root, "solver"), rc);  // first: [stop] and [output] depend on it
   rc.control = readControl(root.section("control"));
@@ -406,6 +408,7 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   AttributeWriter top(a, ""), control(a, "control."), filters(a, "control.filters."), gains(a, "control.gains."),
       stop(a, "stop."), aero(a, "aero."), wind(a, "wind."), solver(a, "solver."), output(a, "output.");
   visitCaseTopFields(top, c);
+  if (c.coefficient_file.empty()) a.erase("coefficient_file");  // as in the case: absent = computed
   visitControlFields(control, c.control);
   visitFilterFields(filters, c.control.filters);
   visitB4Fields(gains, c.control.gains.params());  // the steps form as stepSchedule mapped it
@@ -451,17 +454,30 @@ void requireSpan(const RunCase& c) {
     throw InputError(c.file, "t_final", 0, "missing or not > t0 = " + formatNumber(c.t0, 10) + " s: a run needs an end time");
 }
 
+// [t0, t_final] inside the nodes [first, last] of the case's tables (from `source`).
+void checkSpan(const RunCase& c, double first, double last, const std::string& source) {
+  if (c.t0 < first || c.t_final > last)
+    throw InputError(c.file, c.t0 < first ? "t0" : "t_final", 0,
+                     "[" + formatNumber(c.t0, 10) + ", " + formatNumber(c.t_final, 10) + "] s leaves the vehicle's time nodes [" +
+                         formatNumber(first, 10) + ", " + formatNumber(last, 10) + "] s (" + source + ")");
+}
+
 }  // namespace
 
-DataProgramResult runCaseDataProgram(const RunCase& c) {
+DataProgramResult runCaseDataProgram(const RunCase& c, int threads, bool span_only) {
   requireSpan(c);
+  if (!c.coefficient_file.empty()) {
+    CoefficientFile f = loadCoefficientsFor(c.coefficient_file, c.vehicle, c.variant);
+    checkSpan(c, f.data.trajectory.t.front(), f.data.trajectory.t.back(), c.coefficient_file);
+    return std::move(f.data);
+  }
   const VehicleDescription v = readVehicleToml(c.vehicle);  // readRunCase resolved it against the case file
-  if (c.t0 < v.nodes.front() || c.t_final > v.nodes.back())
-    throw InputError(c.file, c.t0 < v.nodes.front() ? "t0" : "t_final", 0,
-                     "[" + formatNumber(c.t0, 10) + ", " + formatNumber(c.t_final, 10) + "] s leaves the vehicle's time nodes [" +
-                         formatNumber(v.nodes.front(), 10) + ", " + formatNumber(v.nodes.back(), 10) + "] s (" + c.vehicle + ")");
+  checkSpan(c, v.nodes.front(), v.nodes.back(), c.vehicle);
+  DataProgramOptions o;
+  o.threads = threads;
+  if (span_only && c.interp == Interp::Linear) o.t_begin = c.t0, o.t_end = c.t_final;  // a natural spline is global
   try {
-    return runDataProgram(v, c.variant);
+    return runDataProgram(v, c.variant, o);
   } catch (const std::domain_error& e) {
     throw InputError(c.vehicle, "", 0, e.what());
   }

@@ -212,6 +212,8 @@ void visitTopFields(V& v, Case& c) {
   v.choice({"interp", "1", "coefficient interpolation in time"}, c.interp, interpNames());
   v.number({"t0", "s", "start time (flight time)"}, c.t0, Range::nonNegative);
   v.number({"t_final", "s", "end time, > t0; [t0, t_final] within the vehicle's time nodes"}, c.t_final, Range::any);
+  v.path({"coefficient_file", "1", "coefficient file of lvsim data for the vehicle and variant (absent: computed)"},
+         c.coefficient_file);
 }
 
 // ---------------- [control] ----------------
