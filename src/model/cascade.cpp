@@ -23,7 +23,7 @@ double conditionNumber(const Mat3& A) {
 
 bool cascadeKUsed(int n) { return n >= 67 && n <= 163 && !(n >= 74 && n <= 85); }
 
-CascadeCoefficients computeCascade(const Section2& c, bool locked) {
+CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_conditioning) {
   CascadeCoefficients out;
   out.locked = locked;
   auto& K = out.K;
@@ -65,15 +65,17 @@ CascadeCoefficients computeCascade(const Section2& c, bool locked) {
   b.A_se = c.Gbar_sl + ones * K131.transpose() - u * K124.transpose();
   b.A_ss = Mat3::Identity() - ones * K134.transpose() - u * K127.transpose();
 
-  out.cond_A_se = conditionNumber(b.A_se);
-  if (!std::isfinite(out.cond_A_se) || out.cond_A_se > 1e12)
-    throw std::domain_error("slosh-station pivot matrix A_se is singular (cond = " +
-                            std::to_string(out.cond_A_se) + ") at t = " + std::to_string(c.t) + " s");
+  if (check_conditioning) {
+    out.cond_A_se = conditionNumber(b.A_se);
+    if (!std::isfinite(out.cond_A_se) || out.cond_A_se > 1e12)
+      throw std::domain_error("slosh-station pivot matrix A_se is singular (cond = " +
+                              std::to_string(out.cond_A_se) + ") at t = " + std::to_string(c.t) + " s");
+  }
   const Mat3 A_se_inv = b.A_se.inverse();
   const Mat3 Keta = -A_se_inv * b.A_ss;  // B.30, row = mode i
   const Mat3 Kslosh = b.A_ee * A_se_inv; // B.26-B.28
   const Mat3 Qm_inv = b.A_ee * A_se_inv * b.A_ss - b.A_es;
-  if (conditionNumber(Qm_inv) > 1e14)
+  if (check_conditioning && conditionNumber(Qm_inv) > 1e14)
     throw std::domain_error("cascade Q matrix is singular at t = " + std::to_string(c.t) + " s");
   const Mat3 Qm = Qm_inv.inverse();
 

@@ -15,8 +15,11 @@ struct CascadeCoefficients {
   bool locked = false;          // gimbal held on its stop (second K set)
 };
 
-// Throws std::domain_error when the pivot A_se or the final 3x3 solve is singular.
-CascadeCoefficients computeCascade(const Section2& c, bool locked);
+// Throws std::domain_error when the pivot A_se or the final 3x3 solve is singular. Without
+// check_conditioning the two 3x3 SVDs are skipped (cond_A_se stays 0: not computed): for callers
+// that checked the conditioning where it matters already (the exact RKG path checks its table's
+// nodes and midpoints once, ClosedLoopVehicle); the same K, C and Q bit for bit.
+CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_conditioning = true);
 
 // Accelerations q'' by the cascade B.5-B.33 (no linear solve). mode selects the beta terms (a
 // stuck mode needs a locked coefficient set: beta at s*beta_max, beta'' = 0).

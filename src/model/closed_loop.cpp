@@ -282,6 +282,10 @@ ClosedLoopVehicle::ClosedLoopVehicle(CoefficientTable coefficients, ControlConfi
   }
   n_ = n;
   work_ = Eigen::VectorXd::Zero(n_);
+  jac_e_ = Eigen::VectorXd::Zero(n_);
+  jac_col_ = Eigen::VectorXd::Zero(n_);
+  zero_ = Eigen::VectorXd::Zero(n_);
+  if (options_.accel == AccelMethod::CascadeExact) checkCascadeConditioning();
 }
 
 void ClosedLoopVehicle::stateLabels(std::vector<std::string>& names, std::vector<std::string>& units) const {
@@ -338,14 +342,44 @@ Eigen::VectorXd Outputs::values() const {
 void ClosedLoopVehicle::updateCoefficients(double t) {
   if (t == cache_t_) return;
   table_.evaluate(t, c_);
-  if (options_.accel == AccelMethod::CascadeExact) {
-    k_free_ = computeCascade(c_, false);
-    k_locked_ = computeCascade(c_, true);
-  } else if (options_.accel == AccelMethod::CascadeTables) {
-    table_.evaluateCascade(t, false, k_free_);
-    table_.evaluateCascade(t, true, k_locked_);
-  }
+  k_free_ok_ = k_locked_ok_ = false;  // the cascade sets follow on demand (cascadeSet)
   cache_t_ = t;
+}
+
+// The cascade set of one gimbal state at the cached time, computed (exact) or interpolated
+// (tables) the first time it is needed there: a step computes only the set its mode uses (a held
+// gimbal needs the free set too, for its release witness). The same values as computing both.
+const CascadeCoefficients& ClosedLoopVehicle::cascadeSet(bool locked) {
+  bool& ok = locked ? k_locked_ok_ : k_free_ok_;
+  CascadeCoefficients& k = locked ? k_locked_ : k_free_;
+  if (!ok) {
+    if (options_.accel == AccelMethod::CascadeExact) {
+      k = computeCascade(c_, locked, false);  // conditioning checked at construction
+    } else {
+      table_.evaluateCascade(cache_t_, locked, k);
+    }
+    ok = true;
+  }
+  return k;
+}
+
+// The exact cascade skips computeCascade's two 3x3 SVDs at every evaluation (they were 60 % of an
+// RKG exact run): A_se and the Q matrix are checked here once instead, for both gimbal states at
+// every table node (the Data Program reports cond(A_se) there too) and at every midpoint between
+// nodes; computeCascade throws std::domain_error naming the time. Between those points the
+// coefficients vary smoothly; should a pivot still turn singular there, its inverse is not finite
+// and rhs() reports the non-finite derivative: the run fails, it does not go on silently.
+void ClosedLoopVehicle::checkCascadeConditioning() const {
+  const std::vector<double>& t = table_.breakpoints();
+  Section2 c;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double mid = i + 1 < t.size() ? 0.5 * (t[i] + t[i + 1]) : t[i];
+    for (double tc : {t[i], mid}) {
+      table_.evaluate(tc, c);
+      computeCascade(c, false);
+      computeCascade(c, true);
+    }
+  }
 }
 
 ClosedLoopVehicle::Affine ClosedLoopVehicle::realAffine(double t) const {
@@ -366,7 +400,7 @@ Vec9 ClosedLoopVehicle::accelerations(const Vec9& q, const Vec9& qd, double beta
                                       const RigidAero& aero, GimbalMode mode, double beta_max) {
   if (options_.accel == AccelMethod::LU)
     return solveAccelerations(assembleMassSystem(c_, q, qd, beta_A, alpha, aero, mode, beta_max));
-  return cascadeAccelerations(mode == GimbalMode::Free ? k_free_ : k_locked_, c_, q, qd, beta_A, alpha, aero, mode,
+  return cascadeAccelerations(cascadeSet(mode != GimbalMode::Free), c_, q, qd, beta_A, alpha, aero, mode,
                               beta_max);
 }
 
@@ -451,7 +485,8 @@ void ClosedLoopVehicle::jacobian(double t, const double* y, Eigen::MatrixXd& J) 
     a.dAero_Y = c_.A_t, a.dAero_phi = -c_.A_r;
   }
   J.resize(n_, n_);
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(n_), col(n_);
+  Eigen::VectorXd &e = jac_e_, &col = jac_col_;
+  e.setZero();
   Signals s;
   for (int k = 0; k < n_; ++k) {
     e(k) = 1.0;
@@ -468,8 +503,8 @@ void ClosedLoopVehicle::massMatrix(double t, Eigen::MatrixXd& M) {
   a.tangent = true;
   MassRequest req;
   Signals s;
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n_);
-  Eigen::VectorXd col(n_);
+  const Eigen::VectorXd& zero = zero_;
+  Eigen::VectorXd& col = jac_col_;
   const int rest = n_ - 2 * kDof;
   for (int k = 0; k < kDof; ++k) {
     req.qdd = Vec9::Unit(k);

@@ -241,6 +241,8 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   };
   WitnessSet activeWitnesses() const;
   void updateCoefficients(double t);
+  const CascadeCoefficients& cascadeSet(bool locked);
+  void checkCascadeConditioning() const;
   Affine realAffine(double t) const;
   RigidAero rigidAero(double t, double alpha, const Affine& a) const;
   Vec9 accelerations(const Vec9& q, const Vec9& qd, double beta_A, double alpha, const RigidAero& aero,
@@ -271,7 +273,11 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   double cache_t_;
   Section2 c_;
   CascadeCoefficients k_free_, k_locked_;
+  bool k_free_ok_ = false, k_locked_ok_ = false;  // the set is that of cache_t_
   Eigen::VectorXd work_;
+  // Work vectors sized once (the RHS, Jacobian and mass-matrix paths allocate nothing): jacobian()'s
+  // unit vector and column (the column also massMatrix()'s), and y = 0.
+  Eigen::VectorXd jac_e_, jac_col_, zero_;
 };
 
 // Exact solution of y' = J y + b from y(0) = y0 at time t (augmented matrix exponential).

@@ -18,6 +18,19 @@ const char* toString(BreakpointPolicy p);
 
 enum class StepReturn { step, tstop, root };
 
+// The counters a per-step report needs (StepInfo), read without a map, a clock or an allocation.
+struct StepCounters {
+  long steps = 0, rhs_evals = 0, rhs_evals_ls = 0, jac_evals = 0, err_test_fails = 0, nonlin_conv_fails = 0;
+  int order = 0;
+  double h = 0;  // last step size
+  StepCounters& operator+=(const StepCounters& o) {  // the counts add; order and h are the latest
+    steps += o.steps, rhs_evals += o.rhs_evals, rhs_evals_ls += o.rhs_evals_ls, jac_evals += o.jac_evals;
+    err_test_fails += o.err_test_fails, nonlin_conv_fails += o.nonlin_conv_fails;
+    order = o.order, h = o.h;
+    return *this;
+  }
+};
+
 class AdaptiveStepper {
  public:
   virtual ~AdaptiveStepper() = default;
@@ -35,8 +48,12 @@ class AdaptiveStepper {
   virtual long numSteps() const = 0;                 // in this segment
   virtual double currentTime() const = 0;            // the end of the last internal step
   virtual double lastStep() const = 0;
-  // This segment's counters (snake_case keys; at least steps, rhs_evals, last_step, last_order).
+  // This segment's counters (snake_case keys; at least steps, rhs_evals, last_step, last_order),
+  // and its wall and CPU time from the (re)initialisation to this call (the clocks are read per
+  // segment, never per step: the time includes the driver's and the observer's work).
   virtual StatMap segmentStats() const = 0;
+  // The same counters of this segment as segmentStats, for the report at every step.
+  virtual StepCounters stepCounters() const = 0;
   virtual SolverFailure failure(const std::string& flag, const std::string& detail, double t) const = 0;
 };
 

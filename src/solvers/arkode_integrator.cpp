@@ -6,11 +6,9 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <limits>
 #include <sstream>
 
@@ -134,13 +132,15 @@ struct ArkodeIntegrator::Impl {
   SUNContext ctx = nullptr;
   void* mem = nullptr;
   N_Vector y = nullptr;
+  N_Vector dky = nullptr;  // interpolation result (allocated once)
   SUNMatrix A = nullptr, MM = nullptr;
   SUNLinearSolver LS = nullptr, LSM = nullptr;
   Eigen::MatrixXd M;
   Eigen::VectorXd zero, F0;  // ImEx: F(t, 0)
   std::string callback_error, arkode_error;
   double t_nonfinite = -std::numeric_limits<double>::infinity();
-  double t_start = 0, t_last = 0, wall_s = 0, cpu_s = 0;
+  double t_start = 0, t_last = 0;
+  SegmentClock clock;
 
   Impl(HybridOde& m, const ArkodeOptions& o)
       : model(m), form(m.massMatrixForm()), opt(o), table(*findArkodeTable(o.table)), n(m.size()),
@@ -151,6 +151,7 @@ struct ArkodeIntegrator::Impl {
     if (LSM) SUNLinSolFree(LSM);
     if (A) SUNMatDestroy(A);
     if (MM) SUNMatDestroy(MM);
+    if (dky) N_VDestroy(dky);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -289,6 +290,7 @@ ArkodeIntegrator::ArkodeIntegrator(HybridOde& model, const ArkodeOptions& opt, d
   Impl& d = *impl_;
   check(SUNContext_Create(nullptr, &d.ctx), "SUNContext_Create");
   d.y = N_VNew_Serial(d.n, d.ctx);
+  d.dky = N_VNew_Serial(d.n, d.ctx);
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.y), d.n) = y0;
   d.mem = ARKStepCreate(d.explicitPart() ? arkFe : nullptr, d.implicitPart() ? arkFi : nullptr, t0, d.y, d.ctx);
   if (!d.mem) throw std::runtime_error("ARKStepCreate failed");
@@ -332,6 +334,7 @@ ArkodeIntegrator::ArkodeIntegrator(HybridOde& model, const ArkodeOptions& opt, d
   }
   d.updateRoots();
   d.t_start = d.t_last = t0;
+  d.clock.restart();
 }
 
 ArkodeIntegrator::~ArkodeIntegrator() = default;
@@ -343,7 +346,7 @@ void ArkodeIntegrator::reinit(double t, const Eigen::VectorXd& y) {
         "ARKStepReInit");
   d.updateRoots();
   d.t_start = d.t_last = t;
-  d.wall_s = d.cpu_s = 0;
+  d.clock.restart();
   steps_since_output_ = 0;
 }
 
@@ -354,12 +357,8 @@ StepReturn ArkodeIntegrator::step(double tout, double& t, Eigen::VectorXd& y) {
   d.callback_error.clear();
   d.arkode_error.clear();
   const long nst_before = numSteps();
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::clock_t cpu0 = std::clock();
   sunrealtype tret = d.t_last;
   const int flag = ARKStepEvolve(d.mem, tout, d.y, &tret, ARK_ONE_STEP);
-  d.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-  d.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (flag < 0) {
     std::string detail = d.callback_error;
     if (!d.arkode_error.empty()) detail += (detail.empty() ? "" : "; ") + d.arkode_error;
@@ -383,10 +382,8 @@ void ArkodeIntegrator::checkWork() const {
 
 void ArkodeIntegrator::interpolate(double t, Eigen::VectorXd& y) const {
   const Impl& d = *impl_;
-  N_Vector v = N_VClone(d.y);
-  const int flag = ARKStepGetDky(d.mem, t, 0, v);
-  y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(v), d.n);
-  N_VDestroy(v);
+  const int flag = ARKStepGetDky(d.mem, t, 0, d.dky);
+  y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(d.dky), d.n);
   if (flag < 0) throw failure(flagName(flag), "ARKStepGetDky outside the last step", t);
 }
 
@@ -451,9 +448,30 @@ StatMap ArkodeIntegrator::segmentStats() const {
   s["initial_step"] = h0;
   s["t_start"] = d.t_start;
   s["t_end"] = d.t_last;
-  s["wall_time_s"] = d.wall_s;
-  s["cpu_time_s"] = d.cpu_s;
+  s["wall_time_s"] = d.clock.wallSeconds();
+  s["cpu_time_s"] = d.clock.cpuSeconds();
   return s;
+}
+
+// As segmentStats: rhs_evals = explicit + implicit; the linear-solver counters only with an
+// implicit part (0 otherwise); the order is the table's.
+StepCounters ArkodeIntegrator::stepCounters() const {
+  const Impl& d = *impl_;
+  void* m = d.mem;
+  StepCounters c;
+  ARKStepGetNumSteps(m, &c.steps);
+  long nfe = 0, nfi = 0;
+  ARKStepGetNumRhsEvals(m, &nfe, &nfi);
+  c.rhs_evals = nfe + nfi;
+  ARKStepGetNumErrTestFails(m, &c.err_test_fails);
+  if (d.implicitPart()) {
+    ARKStepGetNumLinRhsEvals(m, &c.rhs_evals_ls);
+    ARKStepGetNumJacEvals(m, &c.jac_evals);
+    ARKStepGetNumNonlinSolvConvFails(m, &c.nonlin_conv_fails);
+  }
+  c.order = d.table.order;
+  ARKStepGetLastStep(m, &c.h);
+  return c;
 }
 
 SolverFailure ArkodeIntegrator::failure(const std::string& flag, const std::string& detail, double t) const {

@@ -70,6 +70,7 @@ class ArkodeIntegrator : public AdaptiveStepper {
   double currentTime() const override;
   double lastStep() const override;
   StatMap segmentStats() const override;
+  StepCounters stepCounters() const override;
   SolverFailure failure(const std::string& flag, const std::string& detail, double t) const override;
 
   struct Impl;

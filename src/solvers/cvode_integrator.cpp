@@ -8,11 +8,9 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <limits>
 #include <sstream>
 
@@ -74,20 +72,24 @@ struct CvodeIntegrator::Impl {
   SUNContext ctx = nullptr;
   void* mem = nullptr;
   N_Vector y = nullptr;
+  N_Vector dky = nullptr;               // interpolation result (allocated once)
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   Eigen::MatrixXd J;                    // the model's dense Jacobian
+  Eigen::MatrixXd J_rest;               // KLU: J without the pattern's entries (must be zero)
   std::vector<sunindextype> colptr, rowval;  // fixed CSC pattern (KLU)
   std::string callback_error;           // exception text or non-finite report from a callback
   std::string cvode_error;              // CVODE's last error message
   double t_nonfinite = -std::numeric_limits<double>::infinity();  // last non-finite rhs time
-  double t_start = 0, t_last = 0, wall_s = 0, cpu_s = 0;
+  double t_start = 0, t_last = 0;
+  SegmentClock clock;
 
   Impl(HybridOde& m, const CvodeOptions& o) : model(m), opt(o), n(m.size()) {}
   ~Impl() {
     if (mem) CVodeFree(&mem);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
+    if (dky) N_VDestroy(dky);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -150,7 +152,8 @@ extern "C" int cvJacSparse(sunrealtype t, N_Vector y, N_Vector, SUNMatrix Jm, vo
   return guardedCallback(d->callback_error, "jacobian", [&] {
     const int rc = evalJacobian(d, t, y);
     if (rc != 0) return rc;
-    Eigen::MatrixXd rest = d->J;  // what remains after taking the pattern's entries must be zero
+    Eigen::MatrixXd& rest = d->J_rest;  // what remains after taking the pattern's entries must be zero
+    rest = d->J;
     sunindextype* cp = SUNSparseMatrix_IndexPointers(Jm);
     sunindextype* rv = SUNSparseMatrix_IndexValues(Jm);
     sunrealtype* v = SUNSparseMatrix_Data(Jm);
@@ -210,6 +213,7 @@ void Impl::buildPattern() {
 
 void Impl::setupLinearSolver() {
   J.resize(n, n);
+  J_rest.resize(n, n);
   if (opt.linear_solver == LinearSolverKind::dense) {
     A = SUNDenseMatrix(n, n, ctx);
     LS = SUNLinSol_Dense(y, A, ctx);
@@ -270,6 +274,7 @@ CvodeIntegrator::CvodeIntegrator(HybridOde& model, const CvodeOptions& opt, doub
   }
   check(SUNContext_Create(nullptr, &d.ctx), "SUNContext_Create");
   d.y = N_VNew_Serial(d.n, d.ctx);
+  d.dky = N_VNew_Serial(d.n, d.ctx);
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.y), d.n) = y0;
   d.mem = CVodeCreate(opt.method == CvodeMethod::bdf ? CV_BDF : CV_ADAMS, d.ctx);
   if (!d.mem) throw std::runtime_error("CVodeCreate failed");
@@ -293,6 +298,7 @@ CvodeIntegrator::CvodeIntegrator(HybridOde& model, const CvodeOptions& opt, doub
   d.setupLinearSolver();
   d.updateRoots();
   d.t_start = d.t_last = t0;
+  d.clock.restart();
 }
 
 CvodeIntegrator::~CvodeIntegrator() = default;
@@ -303,7 +309,7 @@ void CvodeIntegrator::reinit(double t, const Eigen::VectorXd& y) {
   check(CVodeReInit(d.mem, t, d.y), "CVodeReInit");
   d.updateRoots();
   d.t_start = d.t_last = t;
-  d.wall_s = d.cpu_s = 0;
+  d.clock.restart();
   steps_since_output_ = 0;
 }
 
@@ -316,12 +322,8 @@ CvodeReturn CvodeIntegrator::step(double tout, double& t, Eigen::VectorXd& y) {
   d.callback_error.clear();
   d.cvode_error.clear();
   const long nst_before = numSteps();
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::clock_t cpu0 = std::clock();
   sunrealtype tret = d.t_last;
   const int flag = CVode(d.mem, tout, d.y, &tret, CV_ONE_STEP);
-  d.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-  d.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (flag < 0) {
     std::string detail = d.callback_error;
     if (!d.cvode_error.empty()) detail += (detail.empty() ? "" : "; ") + d.cvode_error;
@@ -345,10 +347,8 @@ void CvodeIntegrator::checkWork() const {
 
 void CvodeIntegrator::interpolate(double t, Eigen::VectorXd& y) const {
   const Impl& d = *impl_;
-  N_Vector v = N_VClone(d.y);
-  const int flag = CVodeGetDky(d.mem, t, 0, v);
-  y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(v), d.n);
-  N_VDestroy(v);
+  const int flag = CVodeGetDky(d.mem, t, 0, d.dky);
+  y = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(d.dky), d.n);
   if (flag < 0) throw failure(flagName(flag), "CVodeGetDky outside the last step");
 }
 
@@ -406,9 +406,23 @@ StatMap CvodeIntegrator::segmentStats() const {
   s["initial_step"] = h0;
   s["t_start"] = d.t_start;
   s["t_end"] = d.t_last;
-  s["wall_time_s"] = d.wall_s;
-  s["cpu_time_s"] = d.cpu_s;
+  s["wall_time_s"] = d.clock.wallSeconds();
+  s["cpu_time_s"] = d.clock.cpuSeconds();
   return s;
+}
+
+StepCounters CvodeIntegrator::stepCounters() const {
+  void* m = impl_->mem;
+  StepCounters c;
+  CVodeGetNumSteps(m, &c.steps);
+  CVodeGetNumRhsEvals(m, &c.rhs_evals);
+  CVodeGetNumLinRhsEvals(m, &c.rhs_evals_ls);
+  CVodeGetNumJacEvals(m, &c.jac_evals);
+  CVodeGetNumErrTestFails(m, &c.err_test_fails);
+  CVodeGetNumNonlinSolvConvFails(m, &c.nonlin_conv_fails);
+  CVodeGetLastOrder(m, &c.order);
+  CVodeGetLastStep(m, &c.h);
+  return c;
 }
 
 SolverFailure CvodeIntegrator::failure(const std::string& flag, const std::string& detail) const {

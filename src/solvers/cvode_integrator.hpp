@@ -69,8 +69,10 @@ class CvodeIntegrator {
   long numSteps() const;  // in this segment
   double currentTime() const;  // CVODE's internal time t_n (the end of the last step)
   double lastStep() const;
-  // CVODE's counters of this segment under snake_case keys, plus t_start, t_end, wall/cpu time.
+  // CVODE's counters of this segment under snake_case keys, plus t_start, t_end, and the wall and
+  // CPU time of the segment from its (re)initialisation to this call (read here, not per step).
   StatMap segmentStats() const;
+  StepCounters stepCounters() const;  // the per-step subset, without allocating
   // A failure at t (default: CVODE's current time) with the worst weighted local errors. If the
   // rhs returned non-finite values at or after the current time, the detail says so.
   SolverFailure failure(const std::string& flag, const std::string& detail) const;

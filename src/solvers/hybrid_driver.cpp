@@ -67,6 +67,7 @@ class CvodeStepper : public AdaptiveStepper {
   double currentTime() const override { return c_.currentTime(); }
   double lastStep() const override { return c_.lastStep(); }
   StatMap segmentStats() const override { return c_.segmentStats(); }
+  StepCounters stepCounters() const override { return c_.stepCounters(); }
   SolverFailure failure(const std::string& flag, const std::string& detail, double t) const override {
     return c_.failure(flag, detail, t);
   }
@@ -120,8 +121,10 @@ class Run {
   EventCore core_;
   bool segment_open_ = false, done_ = false;
   long last_nst_ = 0;
+  StepCounters closed_;  // the counts of the closed segments (StepInfo's are cumulative)
   double t_cur_ = 0, t_last_sample_ = -std::numeric_limits<double>::infinity();
   Eigen::VectorXd y_cur_;
+  Eigen::VectorXd y_step_, y_grid_;  // the state a step returned, a grid point's: sized once
   HybridResult res_;
 };
 
@@ -137,7 +140,7 @@ void Run::emit(double t, const Eigen::VectorXd& y, int mode, bool is_event) {
 
 // Grid points up to and including t, interpolated within the last step (exactly y at t).
 void Run::emitGridThrough(double t, const Eigen::VectorXd& y_at_t) {
-  Eigen::VectorXd y;
+  Eigen::VectorXd& y = y_grid_;
   for (; next_out_ < out_.size() && out_[next_out_] <= t; ++next_out_) {
     const double tg = out_[next_out_];
     if (tg <= t_last_sample_) continue;
@@ -153,7 +156,7 @@ void Run::emitGridThrough(double t, const Eigen::VectorXd& y_at_t) {
 // Grid points before an event at t, outside its fuzz (those inside merge with the event samples).
 void Run::emitGridBefore(double t) {
   const double t_lim = t - fuzz(t);
-  Eigen::VectorXd y;
+  Eigen::VectorXd& y = y_grid_;
   for (; next_out_ < out_.size() && out_[next_out_] < t_lim; ++next_out_) {
     const double tg = out_[next_out_];
     if (tg <= t_last_sample_) continue;
@@ -167,29 +170,28 @@ void Run::skipGridNear(double t) {
   while (next_out_ < out_.size() && out_[next_out_] <= t_lim) ++next_out_;
 }
 
+// Per step: counters read into a struct, no map and no allocation (StepInfo is cumulative: the
+// closed segments' counts plus this one's).
 void Run::reportStep() {
   const long nst = integ_->numSteps();
   if (nst == last_nst_) return;
   last_nst_ = nst;
   if (!obs_) return;
-  const StatMap seg = integ_->segmentStats();
-  auto value = [](const StatMap& m, const char* k) {
-    auto it = m.find(k);
-    return it == m.end() ? 0.0 : it->second;
-  };
-  auto cum = [&](const char* k) { return static_cast<long>(value(seg, k) + value(res_.stats.total, k)); };
+  const StepCounters seg = integ_->stepCounters();
+  StepCounters cum = closed_;
+  cum += seg;
   StepInfo s;
   s.t = integ_->currentTime();
-  s.h = value(seg, "last_step");
-  s.order = static_cast<int>(value(seg, "last_order"));
+  s.h = seg.h;
+  s.order = seg.order;
   s.mode = model_.mode();
   s.segment = static_cast<int>(res_.stats.segments.size());
-  s.steps = cum("steps");
-  s.rhs_evals = cum("rhs_evals");
-  s.rhs_evals_ls = cum("rhs_evals_ls");
-  s.jac_evals = cum("jac_evals");
-  s.err_test_fails = cum("err_test_fails");
-  s.nonlin_conv_fails = cum("nonlin_conv_fails");
+  s.steps = cum.steps;
+  s.rhs_evals = cum.rhs_evals;
+  s.rhs_evals_ls = cum.rhs_evals_ls;
+  s.jac_evals = cum.jac_evals;
+  s.err_test_fails = cum.err_test_fails;
+  s.nonlin_conv_fails = cum.nonlin_conv_fails;
   obs_->step(s);
 }
 
@@ -292,6 +294,7 @@ void Run::restart(double t, const Eigen::VectorXd& y) {
 
 void Run::closeSegment() {
   if (!segment_open_) return;
+  closed_ += integ_->stepCounters();
   res_.stats.addSegment(integ_->segmentStats());
   segment_open_ = false;
 }
@@ -321,8 +324,10 @@ HybridResult Run::go(const Eigen::VectorXd& y0) {
     }
     next_out_ = 1;
     y_cur_ = y;
+    y_step_.resize(y.size());
+    y_grid_.resize(y.size());
+    Eigen::VectorXd& yr = y_step_;
     while (!done_) {
-      Eigen::VectorXd yr;
       double t = t_cur_;
       const StepReturn r = integ_->step(stops_[next_stop_], t, yr);
       t_cur_ = t;

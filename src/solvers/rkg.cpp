@@ -3,9 +3,7 @@
 #include "lvsim/model/format.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -138,8 +136,9 @@ class RkgRun {
     if (is_event) last_event_sample_t_ = t;
     if (on_sample_) on_sample_(t, y, mode, is_event);
   }
-  Eigen::VectorXd witnessValues(double t, const Eigen::VectorXd& y);
-  std::vector<Candidate> crossings(const Eigen::VectorXd& g0, const Eigen::VectorXd& g1, double h);
+  // g(t, y) into `g` (sized once per mode: no allocation per step).
+  void witnessValues(double t, const Eigen::VectorXd& y, Eigen::VectorXd& g);
+  void findCrossings(const Eigen::VectorXd& g0, const Eigen::VectorXd& g1, double h);
   double locate(const Candidate& c, double t, double h, const Eigen::VectorXd& y0,
                 const Eigen::VectorXd& q0, double g0, Eigen::VectorXd& y, Eigen::VectorXd& q);
   double stepWithEvents(double t, double target, bool on_breakpoint, Eigen::VectorXd& y);
@@ -156,9 +155,16 @@ class RkgRun {
   EventCore core_;
   double t0_ = 0, t_ = 0, min_step_ = 0;
   double last_event_sample_t_ = std::numeric_limits<double>::quiet_NaN();
-  std::chrono::steady_clock::time_point wall0_;
-  std::clock_t cpu0_ = 0;
-  StatMap stats_;
+  SegmentClock clock_;
+  // The statistics as plain counters (a map lookup per step was most of the loop's own cost).
+  struct Counts {
+    long steps = 0, events = 0, breakpoints = 0, locate_steps = 0, witness_evals = 0, post_step_changes = 0;
+  } counts_;
+  std::vector<double> breakpoints_;  // the model's, over the whole run (fixed times), sorted
+  std::size_t next_bp_ = 0;
+  // Work vectors of a step, sized at the start: the step loop allocates nothing.
+  Eigen::VectorXd g0_, g1_, g_loc_, y0_, q0_, y_before_;
+  std::vector<Candidate> cands_;
 };
 
 void RkgRun::checkOptions(double t0, const Eigen::VectorXd& y) const {
@@ -209,26 +215,23 @@ void RkgRun::checkFinite(double t, const Eigen::VectorXd& y) const {
   throw SolverFailure("non_finite_state", t, bad, "RKG: state " + bad.front().name + " is not finite");
 }
 
-Eigen::VectorXd RkgRun::witnessValues(double t, const Eigen::VectorXd& y) {
-  Eigen::VectorXd g(model_.numWitnesses());
+void RkgRun::witnessValues(double t, const Eigen::VectorXd& y, Eigen::VectorXd& g) {
+  g.resize(model_.numWitnesses());  // a no-op unless the mode changed the count
   if (g.size() > 0) {
     model_.witnesses(t, y.data(), g.data());
-    stats_["witness_evals"] += 1;
+    ++counts_.witness_evals;
   }
-  return g;
 }
 
-// Crossed witnesses, earliest first by linear interpolation of g over the step.
-std::vector<RkgRun::Candidate> RkgRun::crossings(const Eigen::VectorXd& g0,
-                                                 const Eigen::VectorXd& g1, double h) {
-  std::vector<Candidate> out;
+// Crossed witnesses into cands_, earliest first by linear interpolation of g over the step.
+void RkgRun::findCrossings(const Eigen::VectorXd& g0, const Eigen::VectorXd& g1, double h) {
+  cands_.clear();
   for (Eigen::Index i = 0; i < g0.size(); ++i) {
     const int dir = model_.witnessDirection(static_cast<int>(i));
     if (!crossed(g0(i), g1(i), dir)) continue;
-    out.push_back({static_cast<int>(i), g1(i) > g0(i) ? 1 : -1, h * g0(i) / (g0(i) - g1(i))});
+    cands_.push_back({static_cast<int>(i), g1(i) > g0(i) ? 1 : -1, h * g0(i) / (g0(i) - g1(i))});
   }
-  std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.tau < b.tau; });
-  return out;
+  std::sort(cands_.begin(), cands_.end(), [](const Candidate& a, const Candidate& b) { return a.tau < b.tau; });
 }
 
 // Illinois iteration on phi(tau) = g_i(t + tau, y(tau)), y(tau) one RKG step of length tau from
@@ -237,7 +240,8 @@ double RkgRun::locate(const Candidate& c, double t, double h, const Eigen::Vecto
                       const Eigen::VectorXd& q0, double g0, Eigen::VectorXd& y,
                       Eigen::VectorXd& q) {
   const double sigma = g0 > 0 ? 1.0 : -1.0;  // pre-crossing sign
-  double a = 0, fa = g0, b = h, fb = witnessValues(t + h, y)(c.witness);
+  witnessValues(t + h, y, g_loc_);
+  double a = 0, fa = g0, b = h, fb = g_loc_(c.witness);
   const double tol = std::max(opt_.locate_rtol * h, 4 * std::numeric_limits<double>::epsilon() *
                                                         std::abs(t + h));
   int side = 0;
@@ -248,8 +252,9 @@ double RkgRun::locate(const Candidate& c, double t, double h, const Eigen::Vecto
     yc = y0;
     stepper_.setRegisterQ(q0);
     stepper_.step(f_, t, tau, yc);
-    stats_["locate_steps"] += 1;
-    const double gc = witnessValues(t + tau, yc)(c.witness);
+    ++counts_.locate_steps;
+    witnessValues(t + tau, yc, g_loc_);
+    const double gc = g_loc_(c.witness);
     if (gc * sigma <= 0) {  // post side: the new upper end
       b = tau;
       fb = gc;
@@ -272,7 +277,7 @@ double RkgRun::locate(const Candidate& c, double t, double h, const Eigen::Vecto
 // belongs to the old y, so it restarts).
 void RkgRun::publish(const std::vector<EventRecord>& evs) {
   for (const EventRecord& ev : evs) {
-    stats_["events"] += 1;
+    ++counts_.events;
     stepper_.resetRegister();
     sample(ev.t, ev.y_after, ev.mode_after, true);
     if (on_event_) on_event_(ev);
@@ -283,10 +288,10 @@ void RkgRun::publish(const std::vector<EventRecord>& evs) {
 // The crossing through the event core. Returns whether an event happened.
 bool RkgRun::handle(double t, Eigen::VectorXd& y, int witness, int direction) {
   const int mode0 = model_.mode();
-  const Eigen::VectorXd y_before = y;
+  y_before_ = y;
   const std::vector<EventRecord> evs = core_.crossing(t, y, witness, direction);
   if (evs.empty()) return false;
-  sample(t, y_before, mode0, true);
+  sample(t, y_before_, mode0, true);
   publish(evs);
   return true;
 }
@@ -294,18 +299,22 @@ bool RkgRun::handle(double t, Eigen::VectorXd& y, int witness, int direction) {
 // One step from t towards target, possibly shortened onto a located event. Returns the time
 // reached; y holds the state there, events handled.
 double RkgRun::stepWithEvents(double t, double target, bool on_breakpoint, Eigen::VectorXd& y) {
-  const Eigen::VectorXd g0 = witnessValues(t, y);
-  const Eigen::VectorXd y0 = y, q0 = stepper_.registerQ();
+  witnessValues(t, y, g0_);
+  y0_ = y;
+  q0_ = stepper_.registerQ();
+  const Eigen::VectorXd &g0 = g0_, &y0 = y0_, &q0 = q0_;
   const double h = target - t;
   stepper_.step(f_, t, h, y, on_breakpoint);
-  stats_["steps"] += 1;
+  ++counts_.steps;
   double t_new = target;
   if (opt_.rule == StopRule::clamp1967 && model_.postStep(t_new, y)) {
-    stats_["post_step_changes"] += 1;
+    ++counts_.post_step_changes;
     stepper_.resetRegister();
   }
   checkFinite(t_new, y);
-  const std::vector<Candidate> cands = crossings(g0, witnessValues(t_new, y), h);
+  witnessValues(t_new, y, g1_);
+  findCrossings(g0, g1_, h);
+  const std::vector<Candidate>& cands = cands_;
   if (cands.empty()) return t_new;
   if (opt_.rule == StopRule::located) {
     Eigen::VectorXd y_best = y, q_best = stepper_.registerQ(), y_c, q_c;
@@ -336,14 +345,14 @@ double RkgRun::stepWithEvents(double t, double target, bool on_breakpoint, Eigen
 
 StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
   checkOptions(t0, y);
-  wall0_ = std::chrono::steady_clock::now();
-  cpu0_ = std::clock();
+  clock_.restart();
   t0_ = t_ = t0;
   min_step_ = 1e-10 * opt_.dt;
   const long every = opt_.output_dt > 0 ? std::lround(opt_.output_dt / opt_.dt) : opt_.output_every;
-  for (const char* key : {"steps", "rhs_evals", "events", "breakpoints", "locate_steps",
-                          "witness_evals", "post_step_changes"})
-    stats_[key] = 0;
+  breakpoints_ = model_.breakpoints(t0, opt_.t_end);
+  const Eigen::Index n_y = y.size();
+  for (Eigen::VectorXd* v : {&y0_, &q0_, &y_before_}) v->resize(n_y);
+  cands_.reserve(8);
   double t = t0;
   model_.beginSegment(t);
   sample(t, y, model_.mode(), false);
@@ -354,16 +363,17 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
     if (opt_.t_end - t_grid < min_step_) t_grid = opt_.t_end;
     double target = t_grid;
     bool on_bp = false;
-    for (double bp : model_.breakpoints(t, t_grid)) {
-      if (bp <= t + min_step_) continue;
+    // The first breakpoint in (t + min_step, t_grid] (the list is sorted and t only grows).
+    while (next_bp_ < breakpoints_.size() && breakpoints_[next_bp_] <= t + min_step_) ++next_bp_;
+    if (next_bp_ < breakpoints_.size() && breakpoints_[next_bp_] <= t_grid) {
+      const double bp = breakpoints_[next_bp_];
       on_bp = true;
       if (bp < t_grid - min_step_) target = bp;
       else target = t_grid = bp;  // a breakpoint within rounding of the grid replaces it
-      break;
     }
     t = t_ = stepWithEvents(t, target, on_bp, y);
     if (on_bp && t == target) {
-      stats_["breakpoints"] += 1;
+      ++counts_.breakpoints;
       model_.beginSegment(t);  // the next step starts on the new side of the discontinuity
     }
     if (t == t_grid) {
@@ -375,13 +385,20 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
 }
 
 StatMap RkgRun::finish() {
-  stats_["rhs_evals"] = static_cast<double>(stepper_.rhsEvals());
-  stats_["dt"] = opt_.dt;
-  stats_["t_start"] = t0_;
-  stats_["t_end"] = t_;
-  stats_["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
-  stats_["cpu_time_s"] = static_cast<double>(std::clock() - cpu0_) / CLOCKS_PER_SEC;
-  return stats_;
+  StatMap s;
+  s["steps"] = static_cast<double>(counts_.steps);
+  s["rhs_evals"] = static_cast<double>(stepper_.rhsEvals());
+  s["events"] = static_cast<double>(counts_.events);
+  s["breakpoints"] = static_cast<double>(counts_.breakpoints);
+  s["locate_steps"] = static_cast<double>(counts_.locate_steps);
+  s["witness_evals"] = static_cast<double>(counts_.witness_evals);
+  s["post_step_changes"] = static_cast<double>(counts_.post_step_changes);
+  s["dt"] = opt_.dt;
+  s["t_start"] = t0_;
+  s["t_end"] = t_;
+  s["wall_time_s"] = clock_.wallSeconds();
+  s["cpu_time_s"] = clock_.cpuSeconds();
+  return s;
 }
 
 }  // namespace
