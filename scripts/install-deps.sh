@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config
       libsundials-dev libeigen3-dev libsuitesparse-dev libcli11-dev
       libhdf5-dev hdf5-tools libtomlplusplus-dev googletest libgtest-dev libbenchmark-dev
-      clang libclang-rt-14-dev ccache
+      clang libclang-rt-14-dev ccache valgrind
       python3-h5py python3-numpy python3-matplotlib python3-xarray python3-h5netcdf python3-netcdf4
       python3-pandas python3-pytest)
 missing=()
