@@ -6,6 +6,8 @@
 // scripts/bench.sh for medians of repeats. Figures and their reading: docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include "lvsim/io/run_setup.hpp"
 #include "lvsim/sim/simulate.hpp"
 
@@ -31,9 +33,16 @@ const DataProgramResult& referenceTables() {
   return data;
 }
 
-// Adams at rtol 1e-8 is the loosest decade that keeps every state within 1e-6 of its peak against
-// the two-method reference (docs/performance.md, "Benchmarks": how it was found).
-constexpr double kAdamsRtol = 1e-8;
+// Adams at rtol 1e-10 with atol_i = rtol max(peak_i, 1e-6 max_j peak_j) (peak_i: the state's
+// largest |value| over the flight, in the state order of `lvsim run --list-states`) is the loosest
+// decade that keeps every state within 1e-6 of its peak against the rtol 1e-12 reference; rtol 1e-9
+// does not (2.5e-6), nor does rtol 1e-10 with the case's scalar atol (1.0003e-6). How it was found:
+// docs/performance.md, "Benchmarks".
+constexpr double kAdamsRtol = 1e-10;
+const std::vector<double> kAdamsAtol = {
+    2.391e-12, 2.070e-07, 2.409e-12, 9.186e-12, 2.347e-12, 1.740e-12, 1.879e-11, 1.584e-11, 1.360e-11, 1.559e-12,
+    2.388e-09, 1.304e-12, 2.958e-11, 4.727e-12, 4.260e-12, 2.359e-11, 1.519e-11, 2.831e-11, 2.558e-12, 2.865e-12,
+    2.383e-12, 1.505e-12, 1.782e-12, 1.771e-10, 2.384e-12, 1.511e-12, 2.383e-12, 1.504e-12};
 
 RunCase bdf() { return referenceCase(); }  // as shipped: BDF, rtol 1e-6, analytic Jacobian
 
@@ -41,6 +50,7 @@ RunCase adams() {
   RunCase c = referenceCase();
   c.cvode.method = CvodeMethod::adams;
   c.cvode.rtol = kAdamsRtol;
+  c.cvode.atol_vec = kAdamsAtol;
   return c;
 }
 
