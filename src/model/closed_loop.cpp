@@ -366,9 +366,9 @@ const CascadeCoefficients& ClosedLoopVehicle::cascadeSet(bool locked) {
 // The exact cascade skips computeCascade's two 3x3 SVDs at every evaluation (they were 60 % of an
 // RKG exact run): A_se and the Q matrix are checked here once instead, for both gimbal states at
 // every table node (the Data Program reports cond(A_se) there too) and at every midpoint between
-// nodes; computeCascade throws std::domain_error naming the time. Between those points the
-// coefficients vary smoothly; should a pivot still turn singular there, its inverse is not finite
-// and rhs() reports the non-finite derivative: the run fails, it does not go on silently.
+// nodes; computeCascade throws std::domain_error naming the time. Between those points nothing is
+// checked: an exactly singular pivot there gives a non-finite inverse, which rhs() reports as a
+// non-finite derivative, but a nearly singular one goes through (docs/performance.md, "RKG exact").
 void ClosedLoopVehicle::checkCascadeConditioning() const {
   const std::vector<double>& t = table_.breakpoints();
   Section2 c;
