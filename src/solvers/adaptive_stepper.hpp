@@ -52,8 +52,26 @@ class AdaptiveStepper {
   // and its wall and CPU time from the (re)initialisation to this call (the clocks are read per
   // segment, never per step: the time includes the driver's and the observer's work).
   virtual StatMap segmentStats() const = 0;
-  // The same counters of this segment as segmentStats, for the report at every step.
-  virtual StepCounters stepCounters() const = 0;
+  // The same counters of this segment as segmentStats, for the report at every step. The default
+  // reads them from segmentStats() (a map per step, as before); CVODE and ARKODE override it with
+  // a read of their counters that allocates nothing.
+  virtual StepCounters stepCounters() const {
+    const StatMap m = segmentStats();
+    auto v = [&m](const char* key) {
+      const auto it = m.find(key);
+      return it == m.end() ? 0.0 : it->second;
+    };
+    StepCounters c;
+    c.steps = static_cast<long>(v("steps"));
+    c.rhs_evals = static_cast<long>(v("rhs_evals"));
+    c.rhs_evals_ls = static_cast<long>(v("rhs_evals_ls"));
+    c.jac_evals = static_cast<long>(v("jac_evals"));
+    c.err_test_fails = static_cast<long>(v("err_test_fails"));
+    c.nonlin_conv_fails = static_cast<long>(v("nonlin_conv_fails"));
+    c.order = static_cast<int>(v("last_order"));
+    c.h = v("last_step");
+    return c;
+  }
   virtual SolverFailure failure(const std::string& flag, const std::string& detail, double t) const = 0;
 };
 
