@@ -408,7 +408,6 @@ std::map<std::string, std::string> runCaseAttributes(const RunCase& c) {
   AttributeWriter top(a, ""), control(a, "control."), filters(a, "control.filters."), gains(a, "control.gains."),
       stop(a, "stop."), aero(a, "aero."), wind(a, "wind."), solver(a, "solver."), output(a, "output.");
   visitCaseTopFields(top, c);
-  if (c.coefficient_file.empty()) a.erase("coefficient_file");  // as in the case: absent = computed
   visitControlFields(control, c.control);
   visitFilterFields(filters, c.control.filters);
   visitB4Fields(gains, c.control.gains.params());  // the steps form as stepSchedule mapped it

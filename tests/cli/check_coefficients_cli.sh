@@ -52,7 +52,7 @@ for f in (b, k):
     assert s(f, "coefficient_content_hash") == s(c, "content_hash"), s(f, "coefficient_content_hash")
 assert s(a, "coefficient_file") == "" and s(a, "coefficient_content_hash") == ""
 assert s(k["config"], "coefficient_file") == sys.argv[4]
-assert "coefficient_file" not in a["config"].attrs
+assert s(a["config"], "coefficient_file") == ""
 assert s(c, "content_hash").startswith("sha256:") and len(s(c, "content_hash")) == 71
 assert int(c.attrs["coefficient_schema_version"]) == 1
 print("run: from the file (option and case key) = in memory, bitwise; file and hash recorded")

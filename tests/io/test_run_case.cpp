@@ -142,7 +142,7 @@ TEST(RunCase, AttributesRoundTrip) {
   EXPECT_EQ(a.at("solver.jacobian"), "analytic");
   EXPECT_EQ(a.at("solver.breakpoints"), "reinit");
   EXPECT_EQ(a.at("vehicle"), c.vehicle);
-  for (const auto& [k, v] : a) EXPECT_FALSE(v.empty() && k != "aero.table") << k;
+  for (const auto& [k, v] : a) EXPECT_FALSE(v.empty() && k != "aero.table" && k != "coefficient_file") << k;
 }
 
 TEST(RunCase, RkgCaseAndB4Gains) {
