@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 
+#include "lvsim/solvers/fast_serial_ops.hpp"
 #include "lvsim/solvers/sundials_callback.hpp"
 
 namespace lvsim {
@@ -291,6 +292,8 @@ ArkodeIntegrator::ArkodeIntegrator(HybridOde& model, const ArkodeOptions& opt, d
   check(SUNContext_Create(nullptr, &d.ctx), "SUNContext_Create");
   d.y = N_VNew_Serial(d.n, d.ctx);
   d.dky = N_VNew_Serial(d.n, d.ctx);
+  useFastSerialOps(d.y);  // before ARKStepCreate: ARKODE's own vectors are clones of y
+  useFastSerialOps(d.dky);
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.y), d.n) = y0;
   d.mem = ARKStepCreate(d.explicitPart() ? arkFe : nullptr, d.implicitPart() ? arkFi : nullptr, t0, d.y, d.ctx);
   if (!d.mem) throw std::runtime_error("ARKStepCreate failed");
@@ -323,6 +326,7 @@ ArkodeIntegrator::ArkodeIntegrator(HybridOde& model, const ArkodeOptions& opt, d
     d.MM = SUNDenseMatrix(d.n, d.n, d.ctx);
     d.LSM = SUNLinSol_Dense(d.y, d.MM, d.ctx);
     if (!d.MM || !d.LSM) throw std::runtime_error("ARKODE: cannot create the mass-matrix solver");
+    useFastDenseOps(d.MM, d.LSM);
     check(ARKStepSetMassLinearSolver(d.mem, d.LSM, d.MM, SUNTRUE), "ARKStepSetMassLinearSolver");
     check(ARKStepSetMassFn(d.mem, arkMass), "ARKStepSetMassFn");
   }
@@ -330,6 +334,7 @@ ArkodeIntegrator::ArkodeIntegrator(HybridOde& model, const ArkodeOptions& opt, d
     d.A = SUNDenseMatrix(d.n, d.n, d.ctx);
     d.LS = SUNLinSol_Dense(d.y, d.A, d.ctx);
     if (!d.A || !d.LS) throw std::runtime_error("ARKODE: cannot create the linear solver");
+    useFastDenseOps(d.A, d.LS);
     check(ARKStepSetLinearSolver(d.mem, d.LS, d.A), "ARKStepSetLinearSolver");
   }
   d.updateRoots();

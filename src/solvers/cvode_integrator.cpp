@@ -14,6 +14,7 @@
 #include <limits>
 #include <sstream>
 
+#include "lvsim/solvers/fast_serial_ops.hpp"
 #include "lvsim/solvers/sundials_callback.hpp"
 
 namespace lvsim {
@@ -223,6 +224,7 @@ void Impl::setupLinearSolver() {
     LS = SUNLinSol_KLU(y, A, ctx);
   }
   if (!A || !LS) throw std::runtime_error("CVODE: cannot create the linear solver");
+  if (opt.linear_solver == LinearSolverKind::dense) useFastDenseOps(A, LS);
   check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
   if (opt.jacobian == JacobianKind::analytic) {
     check(CVodeSetJacFn(mem, opt.linear_solver == LinearSolverKind::dense ? cvJacDense : cvJacSparse),
@@ -275,6 +277,8 @@ CvodeIntegrator::CvodeIntegrator(HybridOde& model, const CvodeOptions& opt, doub
   check(SUNContext_Create(nullptr, &d.ctx), "SUNContext_Create");
   d.y = N_VNew_Serial(d.n, d.ctx);
   d.dky = N_VNew_Serial(d.n, d.ctx);
+  useFastSerialOps(d.y);  // before CVodeInit: CVODE's own vectors are clones of y
+  useFastSerialOps(d.dky);
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(d.y), d.n) = y0;
   d.mem = CVodeCreate(opt.method == CvodeMethod::bdf ? CV_BDF : CV_ADAMS, d.ctx);
   if (!d.mem) throw std::runtime_error("CVodeCreate failed");
