@@ -71,6 +71,9 @@ target_link_libraries(lvsim_model PUBLIC Eigen3::Eigen Threads::Threads PRIVATE 
 # Solvers: integration (SUNDIALS CVODE, KLU, RKG); knows nothing of file formats.
 file(GLOB LVSIM_SOLVERS_SRC CONFIGURE_DEPENDS src/solvers/*.cpp)
 add_library(lvsim_solvers STATIC ${LVSIM_SOLVERS_SRC})
+# solvers/fast_serial_ops.cpp (SUNDIALS' vector and dense kernels): -O3 vectorises the element-wise
+# loops; results unchanged (no FMA contraction, and floating-point sums are never reordered).
+set_source_files_properties(src/solvers/fast_serial_ops.cpp PROPERTIES COMPILE_OPTIONS -O3)
 target_link_libraries(lvsim_solvers PUBLIC lvsim_model
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared

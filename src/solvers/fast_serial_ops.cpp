@@ -369,10 +369,11 @@ Index denseGETRF(Real** a, Index m, Index n, Index* p) {  // SUNDlsMat_denseGETR
     const Real mult = 1.0 / col_k[k];
     for (Index i = k + 1; i < m; i++) col_k[i] *= mult;
     for (Index j = k + 1; j < n; j++) {
-      Real* col_j = a[j];
+      Real* __restrict col_j = a[j];  // columns j != k: disjoint
+      const Real* __restrict ck = col_k;
       const Real a_kj = col_j[k];
       if (a_kj != 0.0) {
-        for (Index i = k + 1; i < m; i++) col_j[i] -= a_kj * col_k[i];
+        for (Index i = k + 1; i < m; i++) col_j[i] -= a_kj * ck[i];
       }
     }
   }
@@ -388,16 +389,19 @@ void denseGETRS(Real** a, Index n, const Index* p, Real* b) {  // SUNDlsMat_dens
       b[pk] = tmp;
     }
   }
+  // b (the solution vector's data) is never a column of the matrix.
   for (Index k = 0; k < n - 1; k++) {  // L y = b
-    const Real* col_k = a[k];
-    const Real bk = b[k];  // b[i], i > k, never aliases b[k]
-    for (Index i = k + 1; i < n; i++) b[i] -= col_k[i] * bk;
+    const Real* __restrict col_k = a[k];
+    Real* __restrict bb = b;
+    const Real bk = bb[k];  // b[i], i > k, never aliases b[k]
+    for (Index i = k + 1; i < n; i++) bb[i] -= col_k[i] * bk;
   }
   for (Index k = n - 1; k > 0; k--) {  // U x = y
-    const Real* col_k = a[k];
-    b[k] /= col_k[k];
-    const Real bk = b[k];  // b[i], i < k, never aliases b[k]
-    for (Index i = 0; i < k; i++) b[i] -= col_k[i] * bk;
+    const Real* __restrict col_k = a[k];
+    Real* __restrict bb = b;
+    bb[k] /= col_k[k];
+    const Real bk = bb[k];  // b[i], i < k, never aliases b[k]
+    for (Index i = 0; i < k; i++) bb[i] -= col_k[i] * bk;
   }
   b[0] /= a[0][0];
 }
