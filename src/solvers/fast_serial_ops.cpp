@@ -8,6 +8,7 @@
 
 #include <cfloat>
 #include <cmath>
+#include <stdexcept>
 
 namespace lvsim {
 
@@ -448,6 +449,9 @@ int lsSolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, Real) {  // 
 }  // namespace
 
 void useFastSerialOps(N_Vector v) {
+  if (N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL) {
+    throw std::invalid_argument("useFastSerialOps: not a serial N_Vector");
+  }
   N_Vector_Ops o = v->ops;
   o->nvlinearsum = linearSum;
   o->nvconst = constant;
@@ -473,6 +477,9 @@ void useFastSerialOps(N_Vector v) {
 }
 
 void useFastDenseOps(SUNMatrix A, SUNLinearSolver LS) {
+  if (SUNMatGetID(A) != SUNMATRIX_DENSE || (LS && SUNLinSolGetID(LS) != SUNLINEARSOLVER_DENSE)) {
+    throw std::invalid_argument("useFastDenseOps: not a dense matrix and SUNLinSol_Dense");
+  }
   installMatrixOps(A);
   if (LS) {
     LS->ops->setup = lsSetup;

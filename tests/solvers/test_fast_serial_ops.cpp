@@ -8,12 +8,14 @@
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "lvsim/solvers/fast_serial_ops.hpp"
@@ -97,6 +99,17 @@ TEST(FastSerialOps, ClonesCarryTheFastOpsAndPlainVectorsKeepTheLibrarys) {
   N_Vector empty = N_VCloneEmpty(fast.v[0]);
   EXPECT_EQ(empty->ops->nvscale, fast.v[0]->ops->nvscale);
   N_VDestroy(empty);
+}
+
+TEST(FastSerialOps, RefusesOtherImplementations) {
+  Context c;
+  N_Vector other = N_VNewEmpty(c.ctx);  // an empty vector of a user implementation
+  other->ops->nvgetvectorid = [](N_Vector) { return SUNDIALS_NVEC_CUSTOM; };
+  EXPECT_THROW(useFastSerialOps(other), std::invalid_argument);
+  SUNMatrix S = SUNSparseMatrix(3, 3, 3, CSC_MAT, c.ctx);
+  EXPECT_THROW(useFastDenseOps(S, nullptr), std::invalid_argument);
+  SUNMatDestroy(S);
+  N_VFreeEmpty(other);
 }
 
 TEST(FastSerialOps, LinearSumEveryBranchAndAlias) {
