@@ -117,7 +117,8 @@ TEST(FastSerialOps, LinearSumEveryBranchAndAlias) {
   const std::vector<std::pair<double, double>> coeffs = {
       {1, 1}, {1, -1}, {-1, 1}, {1, b}, {a, 1}, {-1, b}, {a, -1}, {a, a}, {a, -a}, {a, b},
       {0, b}, {a, 0}, {0, 0}, {-1, -1}, {1, 0}};
-  for (auto [ca, cb] : coeffs) {
+  for (const auto& c : coeffs) {
+    const double ca = c.first, cb = c.second;  // not a structured binding: C++17 lambdas cannot capture one
     for (int alias = 0; alias < 3; ++alias) {  // z distinct, z == x, z == y
       expectSame("linearsum", [=](std::vector<N_Vector>& v) {
         N_Vector z = alias == 0 ? v[2] : alias == 1 ? v[0] : v[1];
