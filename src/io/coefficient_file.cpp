@@ -7,6 +7,7 @@
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/h5file.hpp"
 #include "lvsim/io/output_provenance.hpp"
+#include "lvsim/io/sha256.hpp"
 
 namespace lvsim {
 
@@ -25,15 +26,20 @@ std::string fileBytes(const std::string& path, const std::string& named_by) {
 }
 
 // Each part as "NAME SIZE\n" BYTES "\n": no two different input sets concatenate alike.
-void appendPart(std::string& to, const std::string& name, const std::string& bytes) {
-  to += name + " " + std::to_string(bytes.size()) + "\n" + bytes + "\n";
+void hashPart(Sha256& h, const std::string& name, const std::string& bytes) {
+  h.update(name + " " + std::to_string(bytes.size()) + "\n").update(bytes).update("\n", 1);
 }
 
 // One dataset of a group, as long as the time scale.
 std::vector<double> column(const H5Reader& r, const std::string& group, const std::string& name, std::size_t n) {
   const std::string obj = group + "/" + name;
-  if (!r.exists(obj)) throw InputError(r.path(), obj, 0, "missing dataset: not a complete coefficient file");
-  std::vector<double> v = r.readSeries(obj);
+  std::vector<double> v;
+  try {
+    v = r.readSeries(obj);
+  } catch (const InputError&) {  // looked up only then: a lookup per dataset costs as much as reading it
+    if (!r.exists(obj)) throw InputError(r.path(), obj, 0, "missing dataset: not a complete coefficient file");
+    throw;
+  }
   if (v.size() != n)
     throw InputError(r.path(), obj, 0, std::to_string(v.size()) + " values for " + std::to_string(n) + " time nodes");
   return v;
@@ -54,17 +60,12 @@ std::vector<Section2> readSection2(const H5Reader& r, const std::vector<double>&
 }
 
 std::vector<CascadeCoefficients> readCascade(const H5Reader& r, const std::string& group, std::size_t nodes, bool locked) {
-  std::vector<std::vector<double>> cols;
-  CascadeCoefficients probe;
-  visitCascadeColumns(probe, [&](const std::string& name, const char*, const std::string&, double&) {
-    cols.push_back(column(r, group, name, nodes));
-  });
   std::vector<CascadeCoefficients> out(nodes);
-  for (std::size_t n = 0; n < nodes; ++n) {
-    out[n].locked = locked;
-    std::size_t j = 0;
-    visitCascadeColumns(out[n], [&](const std::string&, const char*, const std::string&, double& x) { x = cols[j++][n]; });
-  }
+  for (CascadeCoefficients& k : out) k.locked = locked;
+  visitCascadeColumns([&](const std::string& name, const char*, const std::string&, auto get) {
+    const std::vector<double> v = column(r, group, name, nodes);
+    for (std::size_t n = 0; n < nodes; ++n) get(out[n]) = v[n];
+  });
   return out;
 }
 
@@ -95,13 +96,14 @@ std::string requiredStringAttr(const H5Reader& r, const std::string& name) {
 }  // namespace
 
 std::string coefficientContentHash(const std::string& vehicle_file, Variant variant) {
-  std::string all = "lvsim coefficient file schema " + std::to_string(kCoefficientSchemaVersion) + "\nvariant " +
-                    variantName(variant) + "\n";
-  appendPart(all, "vehicle", fileBytes(vehicle_file, vehicle_file));
+  Sha256 h;
+  h.update("lvsim coefficient file schema " + std::to_string(kCoefficientSchemaVersion) + "\nvariant " +
+           variantName(variant) + "\n");
+  hashPart(h, "vehicle", fileBytes(vehicle_file, vehicle_file));
   const fs::path dir = fs::path(vehicle_file).parent_path();
   for (const std::string& f : vehicleTableFiles(vehicle_file))
-    appendPart(all, fs::path(f).lexically_relative(dir).generic_string(), fileBytes(f, vehicle_file));
-  return "sha256:" + sha256Hex(all);
+    hashPart(h, fs::path(f).lexically_relative(dir).generic_string(), fileBytes(f, vehicle_file));
+  return "sha256:" + h.hexDigest();
 }
 
 CoefficientFile readCoefficientFile(const std::string& path) {

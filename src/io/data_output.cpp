@@ -35,14 +35,12 @@ std::vector<Column> section2Columns(const DataProgramResult& r) {
 
 std::vector<Column> cascadeColumns(const std::vector<CascadeCoefficients>& set) {
   std::vector<Column> cols;
-  CascadeCoefficients probe;
-  visitCascadeColumns(probe, [&](const std::string& name, const char* units, const std::string& long_name, double&) {
-    cols.push_back({name, units, long_name, {}});
+  visitCascadeColumns([&](const std::string& name, const char* units, const std::string& long_name, auto get) {
+    Column c{name, units, long_name, {}};
+    c.values.reserve(set.size());
+    for (const CascadeCoefficients& k : set) c.values.push_back(get(k));
+    cols.push_back(std::move(c));
   });
-  for (CascadeCoefficients k : set) {
-    std::size_t n = 0;
-    visitCascadeColumns(k, [&](const std::string&, const char*, const std::string&, double& v) { cols[n++].values.push_back(v); });
-  }
   return cols;
 }
 

@@ -20,22 +20,26 @@ std::string fieldName(const char* name, int i, int k);
 // refuses any other. Raise it with any change of what readCoefficientFile reads.
 constexpr int kCoefficientSchemaVersion = 1;
 
-// Every stored number of one cascade set as f(dataset name, units, long name, double& value), in
-// the file's order: the used K067..K163, C_ji, Q1..Q9, cond_A_se (the writer and the reader).
+// Every stored number of a cascade set as f(dataset name, units, long name, get), in the file's
+// order: the used K067..K163, C_ji, Q1..Q9, cond_A_se (the writer and the reader). get(k) is the
+// column's value in a CascadeCoefficients k (a reference, const if k is): the names are made once
+// per column, not once per node.
 template <class F>
-void visitCascadeColumns(CascadeCoefficients& k, F&& f) {
+void visitCascadeColumns(F&& f) {
   char buf[16];
   for (int n = 67; n <= 163; ++n) {
     if (!cascadeKUsed(n)) continue;
     std::snprintf(buf, sizeof buf, "K%03d", n);
-    f(buf, cascadeKUnits(n), "cascade coefficient K" + std::to_string(n) + " (Appendix B)", k.K[n]);
+    f(buf, cascadeKUnits(n), "cascade coefficient K" + std::to_string(n) + " (Appendix B)",
+      [n](auto& k) -> auto& { return k.K[n]; });
   }
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i)
       f("C_" + std::to_string(j + 1) + std::to_string(i + 1), "1", "cascade coefficient C_ji (slosh row j, mode i; B.30)",
-        k.C(j, i));
-  for (int n = 1; n <= 9; ++n) f("Q" + std::to_string(n), "1", "cascade coefficient Q (B.29, column-major)", k.Q[n]);
-  f("cond_A_se", "1", "2-norm condition number of the slosh-station pivot A_se", k.cond_A_se);
+        [j, i](auto& k) -> auto& { return k.C(j, i); });
+  for (int n = 1; n <= 9; ++n)
+    f("Q" + std::to_string(n), "1", "cascade coefficient Q (B.29, column-major)", [n](auto& k) -> auto& { return k.Q[n]; });
+  f("cond_A_se", "1", "2-norm condition number of the slosh-station pivot A_se", [](auto& k) -> auto& { return k.cond_A_se; });
 }
 
 // content_hash: coefficientContentHash of the inputs (io/coefficient_file.hpp), with which the

@@ -169,7 +169,7 @@ Hid orderedGroupPlist(const std::string& file) {
 }
 
 // `group` is an absPath().
-void ensureGroup(hid_t f, const std::string& file, const std::string& group) {
+void ensureGroupIn(hid_t f, const std::string& file, const std::string& group) {
   std::string cur;
   std::size_t b = 1;
   while (b < group.size()) {
@@ -228,7 +228,7 @@ std::vector<hsize_t> extent(hid_t d) {
 }
 
 // Length of the 1-D dimension scale at `path`.
-hsize_t scaleLength(hid_t f, const std::string& file, const std::string& path) {
+hsize_t scaleLengthIn(hid_t f, const std::string& file, const std::string& path) {
   Hid s(H5Dopen2(f, path.c_str(), H5P_DEFAULT), H5Dclose);
   if (!s.ok()) writeFail(file, path, "no such scale");
   if (H5DSis_scale(s.get()) <= 0) writeFail(file, path, "is not a dimension scale");
@@ -317,6 +317,7 @@ H5Writer::H5Writer(const std::string& path)
 
 H5Writer::~H5Writer() {
   if (m_committed) return;
+  closeScales();
   if (m_file >= 0) H5Fclose(m_file);
   discardTempPath(m_tmp);
 }
@@ -330,6 +331,7 @@ std::int64_t H5Writer::file() const {
 void H5Writer::commit() {
   const hid_t f = file();
   checkAttachedLengths();
+  closeScales();
   // The id is given up whether or not the close succeeds: a failed H5Fclose (full disk while
   // flushing) must not be repeated by the destructor, which only removes the temporary file.
   m_file = -1;
@@ -338,7 +340,29 @@ void H5Writer::commit() {
   m_committed = true;
 }
 
-void H5Writer::group(const std::string& name) { ensureGroup(file(), m_path, absPath(name)); }
+void H5Writer::group(const std::string& name) { ensureGroup(absPath(name)); }
+
+void H5Writer::ensureGroup(const std::string& group) {
+  if (m_groups.count(group) > 0) return;
+  ensureGroupIn(file(), m_path, group);
+  m_groups.insert(group);
+}
+
+void H5Writer::created(const std::string& dataset, std::vector<std::uint64_t> dims, bool scale) {
+  m_created[dataset] = {std::move(dims), scale};
+}
+
+// A scale this writer made is known; any other path is asked of the file (its error messages).
+std::uint64_t H5Writer::scaleLength(const std::string& scale) const {
+  const auto it = m_created.find(scale);
+  if (it == m_created.end() || !it->second.scale) return scaleLengthIn(file(), m_path, scale);
+  return it->second.dims.at(0);
+}
+
+void H5Writer::closeScales() {
+  for (const auto& s : m_scale_ids) H5Dclose(s.second);
+  m_scale_ids.clear();
+}
 
 template <class T>
 void H5Writer::writeScaleImpl(const std::string& group, const std::string& name, const std::vector<T>& values,
@@ -346,11 +370,12 @@ void H5Writer::writeScaleImpl(const std::string& group, const std::string& name,
   const std::string g = absPath(group), p = join(g, name);
   checkName(m_path, g, name);
   checkDescription(m_path, p, units, long_name);
-  ensureGroup(file(), m_path, g);
+  ensureGroup(g);
   Hid d = createDataset(file(), m_path, p, H5Type<T>::stored(), {values.size()}, 0);
   writeAll(d.get(), m_path, p, values);
   describe(d.get(), m_path, p, units, long_name);
   if (H5DSset_scale(d.get(), name.c_str()) < 0) writeFail(m_path, p, "cannot make a dimension scale");
+  created(p, {values.size()}, true);
 }
 
 void H5Writer::writeScale(const std::string& group, const std::string& name,
@@ -359,10 +384,14 @@ void H5Writer::writeScale(const std::string& group, const std::string& name,
   writeScaleImpl(group, name, values, units, long_name);
 }
 
-void H5Writer::attach(const std::string& dataset, const std::string& scale, unsigned dim) {
-  Hid d(H5Dopen2(file(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
-  Hid s(H5Dopen2(file(), scale.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!d.ok() || !s.ok() || H5DSattach_scale(d.get(), s.get(), dim) < 0)
+void H5Writer::attach(hid_t dataset_id, const std::string& dataset, const std::string& scale, unsigned dim) {
+  auto s = m_scale_ids.find(scale);
+  if (s == m_scale_ids.end()) {
+    const hid_t id = H5Dopen2(file(), scale.c_str(), H5P_DEFAULT);
+    if (id < 0) writeFail(m_path, dataset, "cannot attach scale " + scale + " to axis " + std::to_string(dim));
+    s = m_scale_ids.emplace(scale, id).first;
+  }
+  if (H5DSattach_scale(dataset_id, s->second, dim) < 0)
     writeFail(m_path, dataset, "cannot attach scale " + scale + " to axis " + std::to_string(dim));
   m_attachments.push_back({dataset, scale, dim});
 }
@@ -374,8 +403,8 @@ void H5Writer::writeSeriesImpl(const std::string& group, const std::string& name
   const std::string g = absPath(group), p = join(g, name), sp = scalePath(g, scale);
   checkName(m_path, g, name);
   checkDescription(m_path, p, units, long_name);
-  ensureGroup(file(), m_path, g);
-  const hsize_t n = scaleLength(file(), m_path, sp);
+  ensureGroup(g);
+  const hsize_t n = scaleLength(sp);
   if (n != data.size())
     throw OutputError(
         m_path, p,
@@ -383,7 +412,8 @@ void H5Writer::writeSeriesImpl(const std::string& group, const std::string& name
   Hid d = createDataset(file(), m_path, p, H5Type<T>::stored(), {data.size()}, 0);
   writeAll(d.get(), m_path, p, data);
   describe(d.get(), m_path, p, units, long_name);
-  attach(p, sp, 0);
+  created(p, {data.size()}, false);
+  attach(d.get(), p, sp, 0);
 }
 
 void H5Writer::writeSeries(const std::string& group, const std::string& name, const std::string& scale,
@@ -399,8 +429,8 @@ void H5Writer::write2D(const std::string& group, const std::string& name,
   const std::string rowScale = scalePath(g, scales[0]), colScale = scalePath(g, scales[1]);
   checkName(m_path, g, name);
   checkDescription(m_path, p, units, long_name);
-  ensureGroup(file(), m_path, g);
-  const hsize_t rows = scaleLength(file(), m_path, rowScale), cols = scaleLength(file(), m_path, colScale);
+  ensureGroup(g);
+  const hsize_t rows = scaleLength(rowScale), cols = scaleLength(colScale);
   if (data.size() != rows * cols)
     throw OutputError(m_path, p,
                       "has " + std::to_string(data.size()) + " values but scales " + rowScale + " x " +
@@ -408,8 +438,9 @@ void H5Writer::write2D(const std::string& group, const std::string& name,
   Hid d = createDataset(file(), m_path, p, H5T_IEEE_F64LE, {rows, cols}, 0);
   writeAll(d.get(), m_path, p, data);
   describe(d.get(), m_path, p, units, long_name);
-  attach(p, rowScale, 0);
-  attach(p, colScale, 1);
+  created(p, {rows, cols}, false);
+  attach(d.get(), p, rowScale, 0);
+  attach(d.get(), p, colScale, 1);
 }
 
 void H5Writer::createAppendableScale(const std::string& group, const std::string& name, H5Numeric type,
@@ -419,10 +450,11 @@ void H5Writer::createAppendableScale(const std::string& group, const std::string
   checkName(m_path, g, name);
   checkDescription(m_path, p, units, long_name);
   if (chunk == 0) throw OutputError(m_path, p, "chunk size must be positive");
-  ensureGroup(file(), m_path, g);
+  ensureGroup(g);
   Hid d = createDataset(file(), m_path, p, storedType(type), {0}, chunk);
   describe(d.get(), m_path, p, units, long_name);
   if (H5DSset_scale(d.get(), name.c_str()) < 0) writeFail(m_path, p, "cannot make a dimension scale");
+  created(p, {0}, true);
 }
 
 void H5Writer::createAppendableSeries(const std::string& group, const std::string& name,
@@ -432,11 +464,12 @@ void H5Writer::createAppendableSeries(const std::string& group, const std::strin
   checkName(m_path, g, name);
   checkDescription(m_path, p, units, long_name);
   if (chunk == 0) throw OutputError(m_path, p, "chunk size must be positive");
-  ensureGroup(file(), m_path, g);
-  scaleLength(file(), m_path, sp);  // checks that it is a scale
+  ensureGroup(g);
+  scaleLength(sp);  // checks that it is a scale
   Hid d = createDataset(file(), m_path, p, storedType(type), {0}, chunk);
   describe(d.get(), m_path, p, units, long_name);
-  attach(p, sp, 0);
+  created(p, {0}, false);
+  attach(d.get(), p, sp, 0);
 }
 
 template <class T>
@@ -454,6 +487,7 @@ void H5Writer::appendImpl(const std::string& group, const std::string& name, con
   if (data.empty()) return;
   const hsize_t start = dims[0], count = data.size(), total = start + count;
   if (H5Dset_extent(d.get(), &total) < 0) writeFail(m_path, p, "cannot extend dataset");
+  if (const auto c = m_created.find(p); c != m_created.end()) c->second.dims.at(0) = total;
   Hid fspace(H5Dget_space(d.get()), H5Sclose);
   Hid mspace(H5Screate_simple(1, &count, nullptr), H5Sclose);
   if (!fspace.ok() || !mspace.ok() ||
@@ -469,9 +503,7 @@ void H5Writer::appendSeries(const std::string& group, const std::string& name,
 
 void H5Writer::checkAttachedLengths() const {
   for (const auto& a : m_attachments) {
-    Hid d(H5Dopen2(m_file, a.dataset.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!d.ok()) writeFail(m_path, a.dataset, "cannot reopen dataset");
-    const hsize_t n = extent(d.get()).at(a.dim), ns = scaleLength(m_file, m_path, a.scale);
+    const hsize_t n = m_created.at(a.dataset).dims.at(a.dim), ns = scaleLength(a.scale);
     if (n != ns)
       throw OutputError(m_path, a.dataset,
                         "axis " + std::to_string(a.dim) + " has " + std::to_string(n) + " values but scale " +
@@ -482,7 +514,7 @@ void H5Writer::checkAttachedLengths() const {
 void H5Writer::writeText(const std::string& group, const std::string& name, const std::string& text,
                          const std::string& long_name) {
   const std::string g = absPath(group), path = (g == "/" ? "" : g) + "/" + name;
-  ensureGroup(file(), m_path, g);
+  ensureGroup(g);
   Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
   if (!type.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
     writeFail(m_path, path, "cannot make string type");

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -125,13 +126,26 @@ class H5Writer {
   void appendImpl(const std::string& group, const std::string& name, const std::vector<T>& data);
   template <class T>
   void setArrayAttrImpl(const std::string& object, const std::string& name, const std::vector<T>& values);
-  void attach(const std::string& dataset, const std::string& scale, unsigned dim);
+  // What the writer made is remembered, so that a write does not look it up in the file again
+  // (each lookup walks the group's link index): the groups, and each dataset's extent.
+  struct Created {
+    std::vector<std::uint64_t> dims;
+    bool scale;
+  };
+  void ensureGroup(const std::string& group);
+  void created(const std::string& dataset, std::vector<std::uint64_t> dims, bool scale);
+  std::uint64_t scaleLength(const std::string& scale) const;
+  void attach(std::int64_t dataset_id, const std::string& dataset, const std::string& scale, unsigned dim);
+  void closeScales();
   void checkAttachedLengths() const;
 
   std::string m_path, m_tmp;
   std::int64_t m_file = -1;
   bool m_committed = false;
   std::vector<Attachment> m_attachments;
+  std::set<std::string> m_groups;
+  std::map<std::string, Created> m_created;
+  std::map<std::string, std::int64_t> m_scale_ids;  // scales kept open for attach(); closed before the file
 };
 
 // Provenance of an output file: root attributes, except the texts of the input files

@@ -17,7 +17,4 @@ ProvenanceAttrs makeProvenance(int argc, char** argv, const std::vector<std::str
 // its directory as the reader does), in order of appearance, each once.
 std::vector<std::string> vehicleTableFiles(const std::string& vehicle_toml);
 
-// SHA-256 (FIPS 180-4) of `data` as 64 lowercase hex digits.
-std::string sha256Hex(const std::string& data);
-
 }  // namespace lvsim

@@ -36,8 +36,10 @@ void expectBitwiseEqual(const DataProgramResult& a, const DataProgramResult& b) 
     for (bool locked : {false, true}) {
       CascadeCoefficients p = (locked ? a.cascade_locked : a.cascade_free)[n], q = (locked ? b.cascade_locked : b.cascade_free)[n];
       std::vector<double> u, v;
-      visitCascadeColumns(p, [&](const std::string&, const char*, const std::string&, double& z) { u.push_back(z); });
-      visitCascadeColumns(q, [&](const std::string&, const char*, const std::string&, double& z) { v.push_back(z); });
+      visitCascadeColumns([&](const std::string&, const char*, const std::string&, auto get) {
+        u.push_back(get(p));
+        v.push_back(get(q));
+      });
       EXPECT_TRUE(sameBits(u, v)) << "cascade, locked " << locked << ", node " << n;
       EXPECT_EQ(p.locked, q.locked);
     }
