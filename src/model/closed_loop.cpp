@@ -462,13 +462,17 @@ void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, con
   if (control_.actuator) actuator_.derivative(y + lay_.actuator, s.beta_c, ydot + lay_.actuator);
 }
 
-void ClosedLoopVehicle::rhs(double t, const double* y, double* ydot) {
-  Signals s;
-  evaluate(t, y, gimbal_, realAffine(t), s, ydot);
+void ClosedLoopVehicle::requireFinite(double t, const double* ydot) const {
   for (int i = 0; i < n_; ++i)
     if (!std::isfinite(ydot[i]))
       throw std::runtime_error("closed loop: non-finite derivative of " + stateNames()[i] + " at t = " +
                                std::to_string(t) + " s");
+}
+
+void ClosedLoopVehicle::rhs(double t, const double* y, double* ydot) {
+  Signals s;
+  evaluate(t, y, gimbal_, realAffine(t), s, ydot);
+  requireFinite(t, ydot);
 }
 
 void ClosedLoopVehicle::jacobian(double t, const double* y, Eigen::MatrixXd& J) {
@@ -521,9 +525,10 @@ void ClosedLoopVehicle::forcing(double t, const double* y, double* F) {
   for (int i = 0; i < kDof; ++i) F[kDof + i] = req.sys.f(i);
 }
 
-Outputs ClosedLoopVehicle::outputs(double t, const double* y) {
+Outputs ClosedLoopVehicle::outputs(double t, const double* y, double* ydot) {
   Signals s;
-  evaluate(t, y, gimbal_, realAffine(t), s, nullptr);
+  evaluate(t, y, gimbal_, realAffine(t), s, ydot);
+  if (ydot) requireFinite(t, ydot);
   Outputs o;
   o.t = t;
   o.y = Eigen::Map<const Eigen::VectorXd>(y, n_);

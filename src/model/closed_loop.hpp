@@ -202,7 +202,8 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   };
   const Layout& layout() const { return lay_; }
 
-  Outputs outputs(double t, const double* y);
+  // With ydot (n values): also rhs() at (t, y), from the same evaluation (the run recorder needs both).
+  Outputs outputs(double t, const double* y, double* ydot = nullptr);
   std::vector<std::string> outputNames() const;  // aligned with Outputs::values()
   std::vector<std::string> outputUnits() const;
 
@@ -249,6 +250,7 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
                      GimbalMode mode, double beta_max);
   void evaluate(double t, const double* y, GimbalMode mode, const Affine& a, Signals& s, double* ydot,
                 MassRequest* mass = nullptr);
+  void requireFinite(double t, const double* ydot) const;  // throws std::runtime_error naming the state
   void contact(double t, Eigen::VectorXd& y, int s, EventRecord& ev);
   void release(double t, Eigen::VectorXd& y, EventRecord& ev);
   double absAlpha(double t, const double* y);

@@ -46,12 +46,12 @@ void RunRecorder::sample(double t, const Eigen::VectorXd& y, int mode, bool is_e
 RunRecorder makeRecorder(ClosedLoopVehicle& model, double eigen_dt) {
   RunNames names{model.stateNames(), model.stateUnits(), model.outputNames(), model.outputUnits()};
   // The model is evaluated in the sample's mode, then put back (the integrator owns the mode).
+  // One evaluation gives the rhs and the outputs.
   auto eval = [&model](double t, const Eigen::VectorXd& y, int mode, Eigen::VectorXd& ydot, Eigen::VectorXd& out) {
     const int keep = model.mode();
     model.setMode(mode);
     ydot.resize(model.size());
-    model.rhs(t, y.data(), ydot.data());
-    out = model.outputs(t, y.data()).values();
+    out = model.outputs(t, y.data(), ydot.data()).values();
     model.setMode(keep);
   };
   auto eigen = [&model](double t, const Eigen::VectorXd& y, int mode) {
