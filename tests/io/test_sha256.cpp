@@ -1,0 +1,55 @@
+// SHA-256 (io/sha256.hpp) against known answers: FIPS 180-4's examples (NIST CSVS "abc" and the
+// two-block message), the padding boundaries (55 bytes: length fits the block; 56: it does not; 64:
+// a whole block of data), and a 1 MiB + 3 input; the expected digests are those of coreutils
+// sha256sum, an independent implementation. The incremental API must give the same digest however
+// the input is split.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "lvsim/io/sha256.hpp"
+
+namespace lvsim {
+namespace {
+
+// 1 MiB + 3 bytes, byte i = (7 i + i / 251) mod 256: not periodic in the block length.
+std::string bigInput() {
+  std::string s((1u << 20) + 3, '\0');
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = static_cast<char>((i * 7 + i / 251) % 256);
+  return s;
+}
+
+TEST(Sha256, FipsExamples) {
+  EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST(Sha256, PaddingBoundaries) {
+  EXPECT_EQ(sha256Hex(std::string(55, 'a')), "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
+  EXPECT_EQ(sha256Hex(std::string(56, 'a')), "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
+  EXPECT_EQ(sha256Hex(std::string(63, 'a')), "7d3e74a05d7db15bce4ad9ec0658ea98e3f06eeecf16b4c6fff2da457ddc2f34");
+  EXPECT_EQ(sha256Hex(std::string(64, 'a')), "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
+  EXPECT_EQ(sha256Hex(std::string(65, 'a')), "635361c48bb9eab14198e76ea8ab7f1a41685d6ad62aa9146d301d4f17eb0ae0");
+}
+
+TEST(Sha256, OneMebibyteAsSha256sum) {
+  EXPECT_EQ(sha256Hex(bigInput()), "1eb92911c51f33959c6e582d767d6dbc6c933130291f3bf6ecc7ff93842ba6f5");
+}
+
+TEST(Sha256, SplitAnywhereSameDigest) {
+  const std::string s = bigInput().substr(0, 1000);
+  const std::string whole = sha256Hex(s);
+  for (std::size_t cut : {0, 1, 55, 56, 63, 64, 65, 127, 128, 999, 1000}) {
+    Sha256 h;
+    h.update(s.substr(0, cut)).update(s.substr(cut));
+    EXPECT_EQ(h.hexDigest(), whole) << "cut at " << cut;
+  }
+  Sha256 bytewise;
+  for (char c : s) bytewise.update(&c, 1);
+  EXPECT_EQ(bytewise.hexDigest(), whole);
+}
+
+}  // namespace
+}  // namespace lvsim
