@@ -343,6 +343,7 @@ void ClosedLoopVehicle::updateCoefficients(double t) {
   if (t == cache_t_) return;
   table_.evaluate(t, c_);
   k_free_ok_ = k_locked_ok_ = false;  // the cascade sets follow on demand (cascadeSet)
+  lu_free_ok_ = lu_held_ok_ = false;  // and so does the LU of M (massLu)
   cache_t_ = t;
 }
 
@@ -361,6 +362,21 @@ const CascadeCoefficients& ClosedLoopVehicle::cascadeSet(bool locked) {
     ok = true;
   }
   return k;
+}
+
+// The LU of M at the cached time, factored the first time a gimbal state needs it there: M
+// depends on the coefficients and on whether the gimbal is held, not on the state, so CVODE's
+// Newton iterations and the Jacobian's 28 tangent evaluations at one time share one factorization
+// (the same factorization and solve as factoring at every call, so the same numbers bit for bit).
+const Eigen::PartialPivLU<Mat9>& ClosedLoopVehicle::massLu(GimbalMode mode) {
+  const bool held = mode != GimbalMode::Free;
+  bool& ok = held ? lu_held_ok_ : lu_free_ok_;
+  Eigen::PartialPivLU<Mat9>& lu = held ? lu_held_ : lu_free_;
+  if (!ok) {
+    lu.compute(assembleMassMatrix(c_, mode));
+    ok = true;
+  }
+  return lu;
 }
 
 // The exact cascade skips computeCascade's two 3x3 SVDs at every evaluation (they were 60 % of an
@@ -399,7 +415,7 @@ RigidAero ClosedLoopVehicle::rigidAero(double t, double alpha, const Affine& a) 
 Vec9 ClosedLoopVehicle::accelerations(const Vec9& q, const Vec9& qd, double beta_A, double alpha,
                                       const RigidAero& aero, GimbalMode mode, double beta_max) {
   if (options_.accel == AccelMethod::LU)
-    return solveAccelerations(assembleMassSystem(c_, q, qd, beta_A, alpha, aero, mode, beta_max));
+    return massLu(mode).solve(assembleForcing(c_, q, qd, beta_A, alpha, aero, mode, beta_max));
   return cascadeAccelerations(cascadeSet(mode != GimbalMode::Free), c_, q, qd, beta_A, alpha, aero, mode,
                               beta_max);
 }

@@ -242,6 +242,7 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   WitnessSet activeWitnesses() const;
   void updateCoefficients(double t);
   const CascadeCoefficients& cascadeSet(bool locked);
+  const Eigen::PartialPivLU<Mat9>& massLu(GimbalMode mode);
   void checkCascadeConditioning() const;
   Affine realAffine(double t) const;
   RigidAero rigidAero(double t, double alpha, const Affine& a) const;
@@ -274,6 +275,8 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   Section2 c_;
   CascadeCoefficients k_free_, k_locked_;
   bool k_free_ok_ = false, k_locked_ok_ = false;  // the set is that of cache_t_
+  Eigen::PartialPivLU<Mat9> lu_free_, lu_held_;     // LU of M at cache_t_ (massLu)
+  bool lu_free_ok_ = false, lu_held_ok_ = false;
   Eigen::VectorXd work_;
   // Work vectors sized once (the RHS, Jacobian and mass-matrix paths allocate nothing): jacobian()'s
   // unit vector and column (the column also massMatrix()'s), and y = 0.

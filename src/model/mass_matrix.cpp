@@ -12,16 +12,11 @@ double angleOfAttack(const Section2& c, const Vec9& q, const Vec9& qd, double al
 
 MassSystem assembleMassSystem(const Section2& c, const Vec9& q, const Vec9& qd, double beta_A,
                               double alpha, const RigidAero& aero, GimbalMode mode, double beta_max) {
-  const bool stuck = mode != GimbalMode::Free;
-  const double beta = stuck ? stopSide(mode) * beta_max : q(kBeta);
-  const double phi = q(kPhi);
-  const auto eta = q.segment<kModes>(kEta);
-  const auto etad = qd.segment<kModes>(kEta);
-  const auto ys = q.segment<kTanks>(kYs);
-  const auto ysd = qd.segment<kTanks>(kYs);
+  return {assembleMassMatrix(c, mode), assembleForcing(c, q, qd, beta_A, alpha, aero, mode, beta_max)};
+}
 
-  MassSystem s;
-  Mat9& M = s.M;
+Mat9 assembleMassMatrix(const Section2& c, GimbalMode mode) {
+  Mat9 M;
   M.setIdentity();
   // Rows as Section 2 with the second derivatives moved to the left (notes §3 table).
   M(kBeta, kY) = -c.L_E;
@@ -43,9 +38,25 @@ MassSystem assembleMassSystem(const Section2& c, const Vec9& q, const Vec9& qd, 
     M(kYs + j, kPhi) = -c.Ubar_sl(j);
     for (int k = 0; k < kModes; ++k) M(kYs + j, kEta + k) = c.Gbar_sl(j, k);
   }
+  if (mode != GimbalMode::Free) {
+    M.row(kBeta).setZero();
+    M.col(kBeta).setZero();
+    M(kBeta, kBeta) = 1.0;
+  }
+  return M;
+}
 
-  Vec9& f = s.f;
-  f(kBeta) = -c.Nbar_E * qd(kBeta) - c.N_E * (beta - beta_A) - c.P_E * phi;
+Vec9 assembleForcing(const Section2& c, const Vec9& q, const Vec9& qd, double beta_A, double alpha,
+                     const RigidAero& aero, GimbalMode mode, double beta_max) {
+  const bool stuck = mode != GimbalMode::Free;
+  const double beta = stuck ? stopSide(mode) * beta_max : q(kBeta);
+  const double phi = q(kPhi);
+  const auto eta = q.segment<kModes>(kEta);
+  const auto etad = qd.segment<kModes>(kEta);
+  const auto ys = q.segment<kTanks>(kYs);
+  const auto ysd = qd.segment<kTanks>(kYs);
+  Vec9 f;
+  f(kBeta) = stuck ? 0.0 : -c.Nbar_E * qd(kBeta) - c.N_E * (beta - beta_A) - c.P_E * phi;
   f(kY) = c.U_t * phi + aero.Y + c.B_t * beta + c.G_tl.dot(eta);
   f(kPhi) = aero.phi - c.B_r * beta + c.N_rl.dot(ys) + c.G_rl.dot(eta);
   for (int i = 0; i < kModes; ++i) {
@@ -56,14 +67,7 @@ MassSystem assembleMassSystem(const Section2& c, const Vec9& q, const Vec9& qd, 
   for (int j = 0; j < kTanks; ++j) {
     f(kYs + j) = -c.Nbar_sl(j) * ysd(j) - c.N_sl(j) * ys(j) + c.U_t * phi + c.G_sl.row(j).dot(eta);
   }
-
-  if (stuck) {
-    M.row(kBeta).setZero();
-    M.col(kBeta).setZero();
-    M(kBeta, kBeta) = 1.0;
-    f(kBeta) = 0.0;
-  }
-  return s;
+  return f;
 }
 
 Vec9 solveAccelerations(const MassSystem& sys) { return sys.M.partialPivLu().solve(sys.f); }

@@ -25,6 +25,12 @@ struct MassSystem {
 // other rows and beta enters the forcing at s * beta_max (locked 8-DOF system, notes §5).
 MassSystem assembleMassSystem(const Section2& c, const Vec9& q, const Vec9& qd, double beta_A,
                               double alpha, const RigidAero& aero, GimbalMode mode, double beta_max);
+// The two halves of assembleMassSystem (the same entries). M depends on the coefficients and on
+// whether the gimbal is held only, not on the state: a caller evaluating many states at one time
+// (Newton iterations, the Jacobian's columns) factors it once.
+Mat9 assembleMassMatrix(const Section2& c, GimbalMode mode);
+Vec9 assembleForcing(const Section2& c, const Vec9& q, const Vec9& qd, double beta_A, double alpha,
+                     const RigidAero& aero, GimbalMode mode, double beta_max);
 
 // Accelerations q'' by an LU solve of the assembled system.
 Vec9 solveAccelerations(const MassSystem& sys);
