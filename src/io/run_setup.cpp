@@ -17,23 +17,13 @@ void warnTablesConditioning(const DataProgramResult& data, Interp interp, const 
                             std::vector<std::string>& warnings) {
   std::vector<double> t;
   for (const Section2& sc : data.coefficients) t.push_back(sc.t);
-  const CoefficientTable table(t, data.coefficients, interp);
-  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
-    Section2 mid;
-    table.evaluate(0.5 * (t[i] + t[i + 1]), mid);
-    for (bool locked : {false, true}) {
-      std::string cond;
-      try {
-        const double k = computeCascade(mid, locked).cond_A_se;
-        if (k > kTablesCondWarn) cond = formatNumber(k, 3);
-      } catch (const std::domain_error&) {
-        cond = "singular";
-      }
-      if (!cond.empty())
-        warnings.push_back(vehicle_file + ": cond(A_se) = " + cond + " at t = " + formatNumber(mid.t, 8) +
-                           " s (gimbal " + (locked ? "held" : "free") +
-                           "), between nodes: solver.coefficients = \"tables\" is inaccurate there");
-    }
+  for (const CascadeCheckPoint& p : cascadeConditioning(CoefficientTable(t, data.coefficients, interp))) {
+    if (!p.midpoint) continue;  // the nodes: the Data Program's own check
+    const std::string cond = !p.error.empty() ? "singular" : p.cond_A_se > kTablesCondWarn ? formatNumber(p.cond_A_se, 3) : "";
+    if (!cond.empty())
+      warnings.push_back(vehicle_file + ": cond(A_se) = " + cond + " at t = " + formatNumber(p.t, 8) +
+                         " s (gimbal " + (p.locked ? "held" : "free") +
+                         "), between nodes: solver.coefficients = \"tables\" is inaccurate there");
   }
 }
 

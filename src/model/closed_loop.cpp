@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -27,6 +28,26 @@ Segment locate(const std::vector<double>& x, double t) {
   s.h = x[s.i + 1] - x[s.i];
   s.b = (t - x[s.i]) / s.h, s.a = 1 - s.b;
   return s;
+}
+
+// Byte offsets of the Section 2 fields in visitSection2's order, taken once from the visitor (the
+// one field list): CoefficientTable::evaluate interpolates every field into a flat buffer in one
+// loop and scatters it through them (a visitor call per field cost 3 450 instructions per time).
+constexpr std::size_t kMaxSection2Fields = sizeof(Section2) / sizeof(double);  // every field a double
+struct Section2Offsets {
+  std::array<std::size_t, kMaxSection2Fields> at{};
+  int n = 0;
+};
+
+const Section2Offsets& section2Offsets() {
+  static const Section2Offsets offsets = [] {
+    Section2Offsets o;
+    Section2 probe;
+    const char* base = reinterpret_cast<const char*>(&probe);
+    visitSection2([&](const FieldInfo&, double& x) { o.at[o.n++] = reinterpret_cast<const char*>(&x) - base; }, probe);
+    return o;
+  }();
+  return offsets;
 }
 
 std::vector<double> section2Values(Section2 c) {
@@ -106,57 +127,48 @@ CoefficientTable::CoefficientTable(std::vector<double> times, std::vector<Sectio
 CoefficientTable::Flat CoefficientTable::flatten(const std::vector<std::vector<double>>& per_node) const {
   Flat f;
   const std::size_t nn = per_node.size();
-  f.nfield = static_cast<int>(per_node.front().size());
-  f.v.resize(f.nfield * nn);
-  for (int k = 0; k < f.nfield; ++k)
-    for (std::size_t n = 0; n < nn; ++n) f.v[k * nn + n] = per_node[n][k];
+  const std::size_t nf = per_node.front().size();
+  f.nfield = static_cast<int>(nf);
+  f.v.resize(nf * nn);
+  for (std::size_t n = 0; n < nn; ++n) std::copy(per_node[n].begin(), per_node[n].end(), f.v.begin() + n * nf);
   if (interp_ == Interp::Cubic) {
     f.d2.resize(f.v.size());
-    for (int k = 0; k < f.nfield; ++k) {
-      const std::vector<double> y(f.v.begin() + k * nn, f.v.begin() + (k + 1) * nn);
+    std::vector<double> y(nn);
+    for (std::size_t k = 0; k < nf; ++k) {
+      for (std::size_t n = 0; n < nn; ++n) y[n] = per_node[n][k];
       const std::vector<double> d2 = naturalSplineSecondDerivatives(times_, y);
-      std::copy(d2.begin(), d2.end(), f.d2.begin() + k * nn);
+      for (std::size_t n = 0; n < nn; ++n) f.d2[n * nf + k] = d2[n];
     }
   }
   return f;
 }
 
 void CoefficientTable::interpolate(const Flat& f, double t, double* out) const {
-  const std::size_t nn = times_.size();
+  const std::size_t nn = times_.size(), nf = static_cast<std::size_t>(f.nfield);
+  const double* v0 = f.v.data();
+  if (nn == 1) {
+    std::copy(v0, v0 + nf, out);
+    return;
+  }
   const Segment s = locate(times_, t);
-  const bool spline = interp_ == Interp::Cubic && nn > 2;
-  const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
-  for (int k = 0; k < f.nfield; ++k) {
-    const double* v = f.v.data() + k * nn;
-    if (nn == 1) {
-      out[k] = v[0];
-      continue;
-    }
-    double y = s.a * v[s.i] + s.b * v[s.i + 1];
-    if (spline) y += wa * f.d2[k * nn + s.i] + wb * f.d2[k * nn + s.i + 1];
-    out[k] = y;
+  v0 += s.i * nf;
+  const double* v1 = v0 + nf;
+  for (std::size_t k = 0; k < nf; ++k) out[k] = s.a * v0[k] + s.b * v1[k];
+  if (interp_ == Interp::Cubic && nn > 2) {
+    const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
+    const double* d0 = f.d2.data() + s.i * nf;
+    const double* d1 = d0 + nf;
+    for (std::size_t k = 0; k < nf; ++k) out[k] += wa * d0[k] + wb * d1[k];
   }
 }
 
 void CoefficientTable::evaluate(double t, Section2& out) const {
-  // Interpolate straight into the fields, in the visitor's order (no buffer, no allocation).
-  const std::size_t nn = times_.size();
-  const Segment s = locate(times_, t);
-  const bool spline = interp_ == Interp::Cubic && nn > 2;
-  const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
-  int k = 0;
-  visitSection2(
-      [&](const FieldInfo&, double& x) {
-        const double* v = section2_.v.data() + k * nn;
-        if (nn == 1) {
-          x = v[0];
-        } else {
-          x = s.a * v[s.i] + s.b * v[s.i + 1];
-          if (spline) x += wa * section2_.d2[k * nn + s.i] + wb * section2_.d2[k * nn + s.i + 1];
-        }
-        ++k;
-      },
-      out);
+  // One interpolation loop into a flat buffer, then the fields through their offsets (no allocation).
+  const Section2Offsets& offsets = section2Offsets();
+  double buf[kMaxSection2Fields];
+  interpolate(section2_, t, buf);
+  char* base = reinterpret_cast<char*>(&out);
+  for (int k = 0; k < offsets.n; ++k) std::memcpy(base + offsets.at[k], buf + k, sizeof(double));
   out.t = t;
 }
 
@@ -379,23 +391,38 @@ const Eigen::PartialPivLU<Mat9>& ClosedLoopVehicle::massLu(GimbalMode mode) {
   return lu;
 }
 
-// The exact cascade skips computeCascade's two 3x3 SVDs at every evaluation (they were 60 % of an
-// RKG exact run): A_se and the Q matrix are checked here once instead, for both gimbal states at
-// every table node (the Data Program reports cond(A_se) there too) and at every midpoint between
-// nodes; computeCascade throws std::domain_error naming the time. Between those points nothing is
-// checked: an exactly singular pivot there gives a non-finite inverse, which rhs() reports as a
-// non-finite derivative, but a nearly singular one goes through (docs/performance.md, "RKG exact").
-void ClosedLoopVehicle::checkCascadeConditioning() const {
-  const std::vector<double>& t = table_.breakpoints();
+std::vector<CascadeCheckPoint> cascadeConditioning(const CoefficientTable& table) {
+  const std::vector<double>& t = table.breakpoints();
+  std::vector<CascadeCheckPoint> points;
   Section2 c;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    const double mid = i + 1 < t.size() ? 0.5 * (t[i] + t[i + 1]) : t[i];
-    for (double tc : {t[i], mid}) {
-      table_.evaluate(tc, c);
-      computeCascade(c, false);
-      computeCascade(c, true);
+    for (bool midpoint : {false, true}) {
+      if (midpoint && i + 1 == t.size()) break;
+      table.evaluate(midpoint ? 0.5 * (t[i] + t[i + 1]) : t[i], c);
+      for (bool locked : {false, true}) {
+        CascadeCheckPoint p;
+        p.t = c.t, p.locked = locked, p.midpoint = midpoint;
+        try {
+          p.cond_A_se = computeCascade(c, locked).cond_A_se;
+        } catch (const std::domain_error& e) {
+          p.error = e.what();
+        }
+        points.push_back(std::move(p));
+      }
     }
   }
+  return points;
+}
+
+// The exact cascade skips computeCascade's two 3x3 SVDs at every evaluation (they were 60 % of an
+// RKG exact run): A_se and the Q matrix are checked here once instead, at the check points of
+// cascadeConditioning; the first failed one throws its std::domain_error (naming the time).
+// Between those points nothing is checked: an exactly singular pivot there gives a non-finite
+// inverse, which rhs() reports as a non-finite derivative, but a nearly singular one goes through
+// (docs/performance.md, "RKG exact").
+void ClosedLoopVehicle::checkCascadeConditioning() const {
+  for (const CascadeCheckPoint& p : cascadeConditioning(table_))
+    if (!p.error.empty()) throw std::domain_error(p.error);
 }
 
 ClosedLoopVehicle::Affine ClosedLoopVehicle::realAffine(double t) const {

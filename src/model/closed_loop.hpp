@@ -52,7 +52,7 @@ class CoefficientTable {
   Interp interp() const { return interp_; }
 
  private:
-  struct Flat {  // values(field, node) and spline second derivatives, fields major
+  struct Flat {  // values(field, node) and spline second derivatives, nodes major (a node's fields contiguous)
     int nfield = 0;
     std::vector<double> v, d2;
   };
@@ -65,6 +65,20 @@ class CoefficientTable {
   Flat section2_, cascade_free_flat_, cascade_locked_flat_;
   std::vector<CascadeCoefficients> cascade_free_, cascade_locked_;
 };
+
+// The cascade's conditioning where it is checked: both gimbal states at every node of a table and
+// at every midpoint between two nodes (the nodes come from the Data Program; between them the
+// interpolated coefficients can bring A_se closer to singular). The one list of check points: the
+// exact RKG path refuses a table with a failed point (ClosedLoopVehicle), the tables path warns at
+// the midpoints (io/run_setup.cpp).
+struct CascadeCheckPoint {
+  double t = 0;
+  bool locked = false;    // gimbal held on its stop
+  bool midpoint = false;  // between two nodes (else at a node)
+  double cond_A_se = 0;   // 2-norm condition number of A_se (meaningless when error is set)
+  std::string error;      // computeCascade's std::domain_error message: A_se or Q singular
+};
+std::vector<CascadeCheckPoint> cascadeConditioning(const CoefficientTable& table);
 
 enum class ControlOption { One = 1, Two = 2 };
 
