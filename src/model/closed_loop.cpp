@@ -30,29 +30,39 @@ Segment locate(const std::vector<double>& x, double t) {
   return s;
 }
 
-// Byte offsets of the Section 2 fields in visitSection2's order, taken once from the visitor (the
-// one field list): CoefficientTable::evaluate interpolates every field into a flat buffer in one
-// loop and scatters it through them (a visitor call per field cost 3 450 instructions per time).
-constexpr std::size_t kMaxSection2Fields = sizeof(Section2) / sizeof(double);  // every field a double
-struct Section2Offsets {
-  std::array<std::size_t, kMaxSection2Fields> at{};
-  int n = 0;
+// The Section 2 fields lie in memory as one block of doubles (checked once against visitSection2,
+// the one field list; a gap or a member that is not a double throws std::logic_error). The table
+// keeps each node's fields in that memory order, so that CoefficientTable::evaluate interpolates
+// them in one vectorised loop and copies the block into the struct at once (the visitor, a call per
+// field, cost 3 450 instructions per interpolation; this about 600).
+struct Section2Block {
+  std::size_t first = 0, n = 0;  // byte offset of the first field, number of fields
 };
+constexpr std::size_t kMaxSection2Fields = sizeof(Section2) / sizeof(double);
 
-const Section2Offsets& section2Offsets() {
-  static const Section2Offsets offsets = [] {
-    Section2Offsets o;
+const Section2Block& section2Block() {
+  static const Section2Block block = [] {
     Section2 probe;
     const char* base = reinterpret_cast<const char*>(&probe);
-    visitSection2([&](const FieldInfo&, double& x) { o.at[o.n++] = reinterpret_cast<const char*>(&x) - base; }, probe);
-    return o;
+    std::size_t lo = sizeof(Section2), hi = 0, n = 0;
+    visitSection2(
+        [&](const FieldInfo&, double& x) {
+          const auto off = static_cast<std::size_t>(reinterpret_cast<const char*>(&x) - base);
+          lo = std::min(lo, off), hi = std::max(hi, off + sizeof(double)), ++n;
+        },
+        probe);
+    if (hi - lo != n * sizeof(double))
+      throw std::logic_error("Section2: the fields visitSection2 lists are not one block of doubles");
+    return Section2Block{lo, n};
   }();
-  return offsets;
+  return block;
 }
 
-std::vector<double> section2Values(Section2 c) {
-  std::vector<double> v;
-  visitSection2([&](const FieldInfo&, double& x) { v.push_back(x); }, c);
+// A node's fields in memory order (the table's flat layout).
+std::vector<double> section2Values(const Section2& c) {
+  const Section2Block& b = section2Block();
+  std::vector<double> v(b.n);
+  std::memcpy(v.data(), reinterpret_cast<const char*>(&c) + b.first, b.n * sizeof(double));
   return v;
 }
 
@@ -152,23 +162,25 @@ void CoefficientTable::interpolate(const Flat& f, double t, double* out) const {
   }
   const Segment s = locate(times_, t);
   v0 += s.i * nf;
-  const double* v1 = v0 + nf;
-  for (std::size_t k = 0; k < nf; ++k) out[k] = s.a * v0[k] + s.b * v1[k];
+  // Per field y = a v_i + b v_{i+1} (+ wa d2_i + wb d2_{i+1}), as Eigen's packets (no fused
+  // multiply-add: -ffp-contract=off and no FMA target), so the same value as a scalar loop.
+  using Values = Eigen::Map<const Eigen::ArrayXd>;
+  const auto n = static_cast<Eigen::Index>(nf);
+  Eigen::Map<Eigen::ArrayXd> y(out, n);
+  y = s.a * Values(v0, n) + s.b * Values(v0 + nf, n);
   if (interp_ == Interp::Cubic && nn > 2) {
     const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
     const double* d0 = f.d2.data() + s.i * nf;
-    const double* d1 = d0 + nf;
-    for (std::size_t k = 0; k < nf; ++k) out[k] += wa * d0[k] + wb * d1[k];
+    y += wa * Values(d0, n) + wb * Values(d0 + nf, n);
   }
 }
 
 void CoefficientTable::evaluate(double t, Section2& out) const {
-  // One interpolation loop into a flat buffer, then the fields through their offsets (no allocation).
-  const Section2Offsets& offsets = section2Offsets();
+  // One interpolation loop into a flat buffer, copied into the fields' block (no allocation).
+  const Section2Block& b = section2Block();
   double buf[kMaxSection2Fields];
   interpolate(section2_, t, buf);
-  char* base = reinterpret_cast<char*>(&out);
-  for (int k = 0; k < offsets.n; ++k) std::memcpy(base + offsets.at[k], buf + k, sizeof(double));
+  std::memcpy(reinterpret_cast<char*>(&out) + b.first, buf, b.n * sizeof(double));
   out.t = t;
 }
 

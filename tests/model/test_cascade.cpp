@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "lvsim/model/cascade.hpp"
+#include "support/closed_loop_vehicle.hpp"
 #include "support/accuracy.hpp"
 #include "support/random_point.hpp"
 
@@ -63,4 +64,57 @@ TEST(Cascade, SingularSloshPivotIsReported) {
   p.Y_s.col(1) = p.Y_s.col(0);  // two tanks at the same station: A_se rank-deficient
   p.x_s(1) = p.x_s(0);
   EXPECT_THROW(computeCascade(computeSection2(p, Variant::Resolved), false), std::domain_error);
+}
+
+// The cascade's check points (cascadeConditioning): both gimbal states at every node and at every
+// midpoint, in time order, each with computeCascade's cond(A_se) or its error; the exact RKG path
+// refuses the table at the first failed point.
+TEST(Cascade, ConditioningIsCheckedAtNodesAndMidpoints) {
+  std::mt19937_64 rng(11);
+  std::vector<Section2> nodes;
+  for (int n = 0; n < 3; ++n) nodes.push_back(computeSection2(test::randomPhysicalPoint(rng), Variant::Resolved));
+  PhysicalPoint bad = test::randomPhysicalPoint(rng);
+  bad.Y_s.col(1) = bad.Y_s.col(0);  // two tanks at one station: A_se singular at the last node
+  bad.x_s(1) = bad.x_s(0);
+  nodes.back() = computeSection2(bad, Variant::Resolved);
+  const CoefficientTable table({0.0, 10.0, 20.0}, nodes);
+  const std::vector<CascadeCheckPoint> points = cascadeConditioning(table);
+  const double times[] = {0, 5, 10, 15, 20};
+  ASSERT_EQ(points.size(), 10u);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const CascadeCheckPoint& p = points[i];
+    EXPECT_EQ(p.t, times[i / 2]);
+    EXPECT_EQ(p.midpoint, i / 2 % 2 == 1);
+    EXPECT_EQ(p.locked, i % 2 == 1);
+    Section2 c;
+    table.evaluate(p.t, c);
+    std::string error;
+    double cond = 0;
+    try {
+      cond = computeCascade(c, p.locked).cond_A_se;
+    } catch (const std::domain_error& e) {
+      error = e.what();
+    }
+    EXPECT_EQ(p.error, error) << p.t;
+    if (error.empty()) {
+      EXPECT_EQ(p.cond_A_se, cond) << p.t;
+    }
+  }
+  EXPECT_TRUE(points[0].error.empty());
+  EXPECT_NE(points[8].error.find("t = 20"), std::string::npos) << points[8].error;
+
+  std::string first;
+  for (const CascadeCheckPoint& p : points)
+    if (first.empty()) first = p.error;
+  ControlConfig control;
+  control.filters = test::syntheticFilters();
+  ClosedLoopOptions exact;
+  exact.accel = AccelMethod::CascadeExact;
+  try {
+    ClosedLoopVehicle(table, control, {}, {}, Table1D(), exact);
+    ADD_FAILURE() << "the exact cascade accepted a singular node";
+  } catch (const std::domain_error& e) {
+    EXPECT_EQ(std::string(e.what()), first);
+  }
+  EXPECT_NO_THROW(ClosedLoopVehicle(table, control, {}, {}, Table1D()));  // the LU path needs no cascade
 }
