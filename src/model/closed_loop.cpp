@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -29,9 +30,39 @@ Segment locate(const std::vector<double>& x, double t) {
   return s;
 }
 
-std::vector<double> section2Values(Section2 c) {
-  std::vector<double> v;
-  visitSection2([&](const FieldInfo&, double& x) { v.push_back(x); }, c);
+// The Section 2 fields lie in memory as one block of doubles (checked once against visitSection2,
+// the one field list; a gap or a member that is not a double throws std::logic_error). The table
+// keeps each node's fields in that memory order, so that CoefficientTable::evaluate interpolates
+// them in one vectorised loop and copies the block into the struct at once (the visitor, a call per
+// field, cost 3 450 instructions per interpolation; this about 600).
+struct Section2Block {
+  std::size_t first = 0, n = 0;  // byte offset of the first field, number of fields
+};
+constexpr std::size_t kMaxSection2Fields = sizeof(Section2) / sizeof(double);
+
+const Section2Block& section2Block() {
+  static const Section2Block block = [] {
+    Section2 probe;
+    const char* base = reinterpret_cast<const char*>(&probe);
+    std::size_t lo = sizeof(Section2), hi = 0, n = 0;
+    visitSection2(
+        [&](const FieldInfo&, double& x) {
+          const auto off = static_cast<std::size_t>(reinterpret_cast<const char*>(&x) - base);
+          lo = std::min(lo, off), hi = std::max(hi, off + sizeof(double)), ++n;
+        },
+        probe);
+    if (hi - lo != n * sizeof(double))
+      throw std::logic_error("Section2: the fields visitSection2 lists are not one block of doubles");
+    return Section2Block{lo, n};
+  }();
+  return block;
+}
+
+// A node's fields in memory order (the table's flat layout).
+std::vector<double> section2Values(const Section2& c) {
+  const Section2Block& b = section2Block();
+  std::vector<double> v(b.n);
+  std::memcpy(v.data(), reinterpret_cast<const char*>(&c) + b.first, b.n * sizeof(double));
   return v;
 }
 
@@ -106,57 +137,50 @@ CoefficientTable::CoefficientTable(std::vector<double> times, std::vector<Sectio
 CoefficientTable::Flat CoefficientTable::flatten(const std::vector<std::vector<double>>& per_node) const {
   Flat f;
   const std::size_t nn = per_node.size();
-  f.nfield = static_cast<int>(per_node.front().size());
-  f.v.resize(f.nfield * nn);
-  for (int k = 0; k < f.nfield; ++k)
-    for (std::size_t n = 0; n < nn; ++n) f.v[k * nn + n] = per_node[n][k];
+  const std::size_t nf = per_node.front().size();
+  f.nfield = static_cast<int>(nf);
+  f.v.resize(nf * nn);
+  for (std::size_t n = 0; n < nn; ++n) std::copy(per_node[n].begin(), per_node[n].end(), f.v.begin() + n * nf);
   if (interp_ == Interp::Cubic) {
     f.d2.resize(f.v.size());
-    for (int k = 0; k < f.nfield; ++k) {
-      const std::vector<double> y(f.v.begin() + k * nn, f.v.begin() + (k + 1) * nn);
+    std::vector<double> y(nn);
+    for (std::size_t k = 0; k < nf; ++k) {
+      for (std::size_t n = 0; n < nn; ++n) y[n] = per_node[n][k];
       const std::vector<double> d2 = naturalSplineSecondDerivatives(times_, y);
-      std::copy(d2.begin(), d2.end(), f.d2.begin() + k * nn);
+      for (std::size_t n = 0; n < nn; ++n) f.d2[n * nf + k] = d2[n];
     }
   }
   return f;
 }
 
 void CoefficientTable::interpolate(const Flat& f, double t, double* out) const {
-  const std::size_t nn = times_.size();
+  const std::size_t nn = times_.size(), nf = static_cast<std::size_t>(f.nfield);
+  const double* v0 = f.v.data();
+  if (nn == 1) {
+    std::copy(v0, v0 + nf, out);
+    return;
+  }
   const Segment s = locate(times_, t);
-  const bool spline = interp_ == Interp::Cubic && nn > 2;
-  const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
-  for (int k = 0; k < f.nfield; ++k) {
-    const double* v = f.v.data() + k * nn;
-    if (nn == 1) {
-      out[k] = v[0];
-      continue;
-    }
-    double y = s.a * v[s.i] + s.b * v[s.i + 1];
-    if (spline) y += wa * f.d2[k * nn + s.i] + wb * f.d2[k * nn + s.i + 1];
-    out[k] = y;
+  v0 += s.i * nf;
+  // Per field y = a v_i + b v_{i+1} (+ wa d2_i + wb d2_{i+1}), as Eigen's packets (no fused
+  // multiply-add: -ffp-contract=off and no FMA target), so the same value as a scalar loop.
+  using Values = Eigen::Map<const Eigen::ArrayXd>;
+  const auto n = static_cast<Eigen::Index>(nf);
+  Eigen::Map<Eigen::ArrayXd> y(out, n);
+  y = s.a * Values(v0, n) + s.b * Values(v0 + nf, n);
+  if (interp_ == Interp::Cubic && nn > 2) {
+    const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
+    const double* d0 = f.d2.data() + s.i * nf;
+    y += wa * Values(d0, n) + wb * Values(d0 + nf, n);
   }
 }
 
 void CoefficientTable::evaluate(double t, Section2& out) const {
-  // Interpolate straight into the fields, in the visitor's order (no buffer, no allocation).
-  const std::size_t nn = times_.size();
-  const Segment s = locate(times_, t);
-  const bool spline = interp_ == Interp::Cubic && nn > 2;
-  const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
-  int k = 0;
-  visitSection2(
-      [&](const FieldInfo&, double& x) {
-        const double* v = section2_.v.data() + k * nn;
-        if (nn == 1) {
-          x = v[0];
-        } else {
-          x = s.a * v[s.i] + s.b * v[s.i + 1];
-          if (spline) x += wa * section2_.d2[k * nn + s.i] + wb * section2_.d2[k * nn + s.i + 1];
-        }
-        ++k;
-      },
-      out);
+  // One interpolation loop into a flat buffer, copied into the fields' block (no allocation).
+  const Section2Block& b = section2Block();
+  double buf[kMaxSection2Fields];
+  interpolate(section2_, t, buf);
+  std::memcpy(reinterpret_cast<char*>(&out) + b.first, buf, b.n * sizeof(double));
   out.t = t;
 }
 
@@ -343,6 +367,7 @@ void ClosedLoopVehicle::updateCoefficients(double t) {
   if (t == cache_t_) return;
   table_.evaluate(t, c_);
   k_free_ok_ = k_locked_ok_ = false;  // the cascade sets follow on demand (cascadeSet)
+  lu_free_ok_ = lu_held_ok_ = false;  // and so does the LU of M (massLu)
   cache_t_ = t;
 }
 
@@ -363,23 +388,53 @@ const CascadeCoefficients& ClosedLoopVehicle::cascadeSet(bool locked) {
   return k;
 }
 
-// The exact cascade skips computeCascade's two 3x3 SVDs at every evaluation (they were 60 % of an
-// RKG exact run): A_se and the Q matrix are checked here once instead, for both gimbal states at
-// every table node (the Data Program reports cond(A_se) there too) and at every midpoint between
-// nodes; computeCascade throws std::domain_error naming the time. Between those points nothing is
-// checked: an exactly singular pivot there gives a non-finite inverse, which rhs() reports as a
-// non-finite derivative, but a nearly singular one goes through (docs/performance.md, "RKG exact").
-void ClosedLoopVehicle::checkCascadeConditioning() const {
-  const std::vector<double>& t = table_.breakpoints();
+// The LU of M at the cached time, factored the first time a gimbal state needs it there: M
+// depends on the coefficients and on whether the gimbal is held, not on the state, so CVODE's
+// Newton iterations and the Jacobian's 28 tangent evaluations at one time share one factorization
+// (the same factorization and solve as factoring at every call, so the same numbers bit for bit).
+const Eigen::PartialPivLU<Mat9>& ClosedLoopVehicle::massLu(GimbalMode mode) {
+  const bool held = mode != GimbalMode::Free;
+  bool& ok = held ? lu_held_ok_ : lu_free_ok_;
+  Eigen::PartialPivLU<Mat9>& lu = held ? lu_held_ : lu_free_;
+  if (!ok) {
+    lu.compute(assembleMassMatrix(c_, mode));
+    ok = true;
+  }
+  return lu;
+}
+
+std::vector<CascadeCheckPoint> cascadeConditioning(const CoefficientTable& table) {
+  const std::vector<double>& t = table.breakpoints();
+  std::vector<CascadeCheckPoint> points;
   Section2 c;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    const double mid = i + 1 < t.size() ? 0.5 * (t[i] + t[i + 1]) : t[i];
-    for (double tc : {t[i], mid}) {
-      table_.evaluate(tc, c);
-      computeCascade(c, false);
-      computeCascade(c, true);
+    for (bool midpoint : {false, true}) {
+      if (midpoint && i + 1 == t.size()) break;
+      table.evaluate(midpoint ? 0.5 * (t[i] + t[i + 1]) : t[i], c);
+      for (bool locked : {false, true}) {
+        CascadeCheckPoint p;
+        p.t = c.t, p.locked = locked, p.midpoint = midpoint;
+        try {
+          p.cond_A_se = computeCascade(c, locked).cond_A_se;
+        } catch (const std::domain_error& e) {
+          p.error = e.what();
+        }
+        points.push_back(std::move(p));
+      }
     }
   }
+  return points;
+}
+
+// The exact cascade skips computeCascade's two 3x3 SVDs at every evaluation (they were 60 % of an
+// RKG exact run): A_se and the Q matrix are checked here once instead, at the check points of
+// cascadeConditioning; the first failed one throws its std::domain_error (naming the time).
+// Between those points nothing is checked: an exactly singular pivot there gives a non-finite
+// inverse, which rhs() reports as a non-finite derivative, but a nearly singular one goes through
+// (docs/performance.md, "RKG exact").
+void ClosedLoopVehicle::checkCascadeConditioning() const {
+  for (const CascadeCheckPoint& p : cascadeConditioning(table_))
+    if (!p.error.empty()) throw std::domain_error(p.error);
 }
 
 ClosedLoopVehicle::Affine ClosedLoopVehicle::realAffine(double t) const {
@@ -399,7 +454,7 @@ RigidAero ClosedLoopVehicle::rigidAero(double t, double alpha, const Affine& a) 
 Vec9 ClosedLoopVehicle::accelerations(const Vec9& q, const Vec9& qd, double beta_A, double alpha,
                                       const RigidAero& aero, GimbalMode mode, double beta_max) {
   if (options_.accel == AccelMethod::LU)
-    return solveAccelerations(assembleMassSystem(c_, q, qd, beta_A, alpha, aero, mode, beta_max));
+    return massLu(mode).solve(assembleForcing(c_, q, qd, beta_A, alpha, aero, mode, beta_max));
   return cascadeAccelerations(cascadeSet(mode != GimbalMode::Free), c_, q, qd, beta_A, alpha, aero, mode,
                               beta_max);
 }
