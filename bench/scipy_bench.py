@@ -2,6 +2,7 @@
 """SciPy's solve_ivp against lvsim on one case, whole processes, at equal accuracy (issue 9).
 
     scipy_bench.py BUILD_DIR [--case CASE] [--out DIR] [--repeats 3] [--cap 300] [--doc docs/performance.md]
+                   [--lvsim NAME ...] [--methods DOP853 ...] [--ladder-from RTOL] [--start NAME=RTOL ...]
 
 1. `lvsim data` writes the coefficient file (timed: the Data Program); `rhs_probe --wind` the
    wind angle table; the peer's self-check (bench/scipy_peer.py check) must pass.
@@ -10,10 +11,12 @@
    agree within 1e-7 of peak on every state (10x below the accuracy asked); Adams is the reference.
 3. The accuracy of a run: max over the states of max |y_i - y_ref,i| / p_i over the output grid
    (dt_out; event samples excluded, both runs sample the grid).
-4. For each method (lvsim: CVODE Adams, BDF; SciPy: DOP853, LSODA, RK45, BDF) the loosest rtol of
-   the ladder 1e-3, 3e-4, 1e-4, ... 1e-10 (atol_i = rtol s_i) whose accuracy is <= 1e-6 of peak
-   (search: Bench.search); a SciPy process that takes longer than --cap wall seconds is stopped and
-   reported with the CPU it had used, a lower bound.
+4. For each method (lvsim: the integrator settings of LVSIM_CANDIDATES named by --lvsim; SciPy:
+   DOP853, LSODA, RK45, BDF or the subset --methods) the loosest rtol of the ladder 1e-3, 3e-4,
+   1e-4, ... 3e-11 (atol_i = rtol s_i) whose accuracy is <= 1e-6 of peak (search: Bench.search,
+   from 1e-5 or --ladder-from / --start NAME=RTOL: a search started at the rung found before costs
+   two runs, that rung and the looser one that must fail); a SciPy process that takes longer than
+   --cap wall seconds is stopped and reported with the CPU it had used, a lower bound.
 5. The process at that setting timed --repeats times (the search run is the first): CPU time
    (user + sys of the process and its children: start, loading, integration, output) and wall time,
    medians; peak RSS. lvsim uses `--coefficients FILE` when `lvsim run --help` lists it, else the
@@ -27,13 +30,45 @@ import statistics
 import subprocess
 import sys
 import time
+import tomllib
 
 import h5py
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PY = "/usr/bin/python3"
-LADDER = [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10]
+LADDER = [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10, 3e-11]
+
+# lvsim's integrator settings, by name: the [solver] keys a run of the case uses besides rtol and
+# atol (docs/performance.md, "Benchmarks", compares them; the keys are docs/case-format.md's).
+GAIN_BREAKS_ONLY = {"coefficient_breaks": False, "wind_breaks": False}  # the gain switches stay (the RHS jumps)
+ADAMS = {"kind": "cvode", "method": "adams"}
+NEWTON = {"jacobian": "analytic"}
+FIXED_POINT = {"nonlinear_solver": "fixed_point"}
+
+
+def arkode(table, **keys):
+    return dict({"kind": "arkode", "table": table, "breakpoints": "reinit"}, **keys)
+
+
+LVSIM_CANDIDATES = {
+    "adams-newton": dict(ADAMS, **NEWTON, breakpoints="reinit"),
+    "adams-newton-stop": dict(ADAMS, **NEWTON, breakpoints="stop"),
+    "adams-newton-gains": dict(ADAMS, **NEWTON, breakpoints="reinit", **GAIN_BREAKS_ONLY),
+    "adams-fp": dict(ADAMS, **FIXED_POINT, breakpoints="reinit"),
+    "adams-fp-stop": dict(ADAMS, **FIXED_POINT, breakpoints="stop"),
+    "adams-fp-gains": dict(ADAMS, **FIXED_POINT, breakpoints="reinit", **GAIN_BREAKS_ONLY),
+    "adams-fp2": dict(ADAMS, **FIXED_POINT, fixed_point_m=2, breakpoints="reinit"),
+    "bdf": {"kind": "cvode", "method": "bdf", **NEWTON, "breakpoints": "reinit"},
+    "verner-mass": arkode("ARKODE_VERNER_8_5_6"),
+    "verner": arkode("ARKODE_VERNER_8_5_6", mass_matrix=False),
+    "verner-gains": arkode("ARKODE_VERNER_8_5_6", mass_matrix=False, **GAIN_BREAKS_ONLY),
+    "fehlberg78": arkode("ARKODE_FEHLBERG_13_7_8", mass_matrix=False),
+    "dormand-prince": arkode("ARKODE_DORMAND_PRINCE_7_4_5", mass_matrix=False),
+}
+LVSIM_DEFAULT = ["adams-newton", "adams-fp-gains"]
+# The [solver] keys of the case that a candidate's run keeps (the others are the candidate's).
+KEEP_SOLVER_KEYS = ("state_bound", "max_steps", "h0", "hmin", "hmax", "coefficient_breaks", "wind_breaks")
 GOAL = 1e-6
 BEGIN, END = "<!-- scipy_peer begin -->", "<!-- scipy_peer end -->"
 
@@ -61,18 +96,32 @@ def timed(cmd, cap=None):
     return ru.ru_utime + ru.ru_stime, wall, ru.ru_maxrss / 1024, rc
 
 
-def case_copy(case, out, atol):
-    """The case with its file paths made absolute and the atol vector (the copy lives in `out`)."""
+def toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    return repr(float(v)) if isinstance(v, float) else str(v)
+
+
+def case_copy(case, out, solver=None):
+    """The case with its file paths made absolute (the copy lives in `out`) and, given `solver`
+    (the [solver] keys of a run: a candidate's, rtol, atol), its [solver] section replaced by
+    those keys plus the case's own KEEP_SOLVER_KEYS that `solver` does not set."""
     base = os.path.dirname(os.path.abspath(case))
     text = open(case).read()
     for key in ("vehicle", "profile", "aero_table"):
         text = re.sub(rf'^({key}\s*=\s*)"(.*?)"', lambda m: f'{m.group(1)}"{os.path.join(base, m.group(2))}"',
                       text, flags=re.M)
-    if atol is not None:
-        vec = "atol = [" + ", ".join(repr(float(a)) for a in atol) + "]"
-        text, n = re.subn(r"^atol\s*=.*$", vec, text, flags=re.M)
-        if n == 0:
-            text = re.sub(r"^\[solver\]\s*$", "[solver]\n" + vec, text, flags=re.M)
+    if solver is not None:
+        own = tomllib.loads(text).get("solver", {})
+        keys = {k: own[k] for k in KEEP_SOLVER_KEYS if k in own and k not in solver}
+        keys.update(solver)
+        section = "[solver]\n" + "".join(f"{k} = {toml_value(v)}\n" for k, v in keys.items()) + "\n"
+        pattern = re.compile(r"^\[solver\][^\n]*\n.*?(?=^\[|\Z)", re.M | re.S)
+        text = pattern.sub(lambda m: section, text) if pattern.search(text) else text.rstrip("\n") + "\n\n" + section
     open(out, "w").write(text)
     return out
 
@@ -119,9 +168,10 @@ class Bench:
         if check.returncode != 0:
             raise SystemExit("the peer's RHS differs from lvsim's: no timing")
 
-    def lvsim_cmd(self, method, rtol, out):
-        case = case_copy(self.a.case, self.o(f"case_{rtol:.0e}.toml"), rtol * self.scale)
-        cmd = [self.lvsim, "run", "-q", case, "--method", method, "--rtol", repr(rtol), "-o", out]
+    def lvsim_cmd(self, name, rtol, out):
+        keys = dict(LVSIM_CANDIDATES[name], rtol=rtol, atol=[float(x) for x in rtol * self.scale])
+        case = case_copy(self.a.case, self.o(f"case_{name}_{rtol:.0e}.toml"), keys)
+        cmd = [self.lvsim, "run", "-q", case, "-o", out]
         return cmd + (["--coefficients", self.o("coeffs.h5")] if self.use_coefficients else [])
 
     def reference(self):
@@ -133,7 +183,7 @@ class Bench:
         self.scale = np.maximum(peak, 1e-6 * peak.max())
         np.savetxt(self.o("atol_scale.txt"), self.scale)
         for m in ("adams", "bdf"):
-            c = timed(self.lvsim_cmd(m, 1e-12, self.o(f"ref_{m}.h5")))
+            c = timed(self.lvsim_cmd(m + "-newton" if m == "adams" else m, 1e-12, self.o(f"ref_{m}.h5")))
             self.log(f"reference {m} rtol 1e-12: {c[0]:.1f} s CPU")
         self.t_ref, self.y_ref = grid_of_run(self.o("ref_adams.h5"), self.names)
         self.peak = np.max(np.abs(self.y_ref), axis=0)
@@ -154,8 +204,9 @@ class Bench:
 
     def search(self, who, method, command, read):
         """The loosest ladder rtol reaching GOAL, then the repeats: one table row. The error is
-        close to proportional to rtol, so from 1e-5 each trial jumps to the ladder entry below
-        rtol GOAL/err; after the first pass, the entries above it are tried until one fails."""
+        close to proportional to rtol, so from the start (1e-5, --ladder-from or --start) each trial
+        jumps to the ladder entry below rtol GOAL/err; after the first pass, the entries above it
+        are tried until one fails."""
         tried = {}
 
         def trial(k):
@@ -173,7 +224,7 @@ class Bench:
                 tried[k] = (err, c)
             return tried[k]
 
-        k = LADDER.index(1e-5)
+        k = LADDER.index(self.start_of(method))
         while k < len(LADDER):
             err, c = trial(k)
             if err is None:
@@ -192,16 +243,28 @@ class Bench:
             k -= 1
         err, c = tried[k]
         runs = [c] + [timed(command(LADDER[k], self.o(f"{who}_{method}_{LADDER[k]:.0e}")))
-                      for _ in range(self.a.repeats - 1)]
+                      for _ in range(self.repeats(who) - 1)]
         return self.row(who, method, LADDER[k], err, runs)
 
+    def repeats(self, who):
+        return self.a.lvsim_repeats if who == "lvsim" else self.a.repeats
+
+    def start_of(self, method):
+        """The first rung of a method's search: --start NAME=RTOL, else --ladder-from, else 1e-5."""
+        rtol = self.a.start.get(method, self.a.ladder_from)
+        near = min(LADDER, key=lambda r: abs(np.log(r / rtol)))
+        if abs(np.log(near / rtol)) > 1e-6:
+            raise SystemExit(f"start rtol {rtol:g} ({method}) is not on the ladder {', '.join(f'{r:g}' for r in LADDER)}")
+        return near
+
     def row(self, who, method, rtol, err, runs, capped=False):
-        solver_cpu = None
+        solver = {}
         if who == "lvsim" and rtol is not None and not capped:  # the integration alone, from the run file
             with h5py.File(self.o(f"lvsim_{method}_{rtol:.0e}.h5"), "r") as f:
-                solver_cpu = float(f["solver"].attrs["cpu_time_s"])
+                solver = {k: float(f["solver"].attrs[k]) for k in ("cpu_time_s", "steps", "rhs_evals", "rhs_evals_ls")}
         r = {"who": who, "method": method, "rtol": rtol, "err": err, "capped": capped, "n": len(runs),
-             "solver_cpu": solver_cpu,
+             "solver_cpu": solver.get("cpu_time_s"), "steps": solver.get("steps"),
+             "rhs": solver.get("rhs_evals", 0) + solver.get("rhs_evals_ls", 0) if solver else None,
              "cpu": statistics.median(x[0] for x in runs) if runs else None,
              "wall": statistics.median(x[1] for x in runs) if runs else None,
              "rss": max(x[2] for x in runs) if runs else None,
@@ -210,7 +273,7 @@ class Bench:
         return r
 
     def run_all(self):
-        for m in ("adams", "bdf"):
+        for m in self.a.lvsim:
             self.search("lvsim", m, lambda rtol, out, m=m: self.lvsim_cmd(m, rtol, out + ".h5"),
                         lambda out: grid_of_run(out + ".h5", self.names))
         peer = os.path.join(HERE, "scipy_peer.py")
@@ -236,21 +299,25 @@ class Bench:
                  f"state and output sample (dt_out, event samples excluded) as a fraction of that state's peak; goal "
                  f"{GOAL:g}. Reference: CVODE Adams at rtol 1e-12, atol_i = 1e-12 max(peak_i, 1e-6 max peak), which "
                  f"CVODE BDF at the same tolerances matches within {self.ref_agree[0]:.1e} of peak ({self.ref_agree[1]}). "
-                 f"Each method at the loosest rtol of the ladder 1e-3, 3e-4, 1e-4, ... 1e-10 (atol_i = rtol max(peak_i, 1e-6 max "
+                 f"Each method at the loosest rtol of the ladder 1e-3, 3e-4, 1e-4, ... 3e-11 (atol_i = rtol max(peak_i, 1e-6 max "
                  f"peak)) that reaches the goal. CPU = user + sys of the whole process (start, loading the "
-                 f"coefficients, integration, output).", "",
+                 f"coefficients, integration, output); medians of {self.a.lvsim_repeats} processes for lvsim, "
+                 f"{self.a.repeats} for SciPy. lvsim's settings ([solver] keys besides rtol, atol): "
+                 + "; ".join(f"{n}: " + ", ".join(f"{k} = {toml_value(v)}" for k, v in LVSIM_CANDIDATES[n].items())
+                             for n in self.a.lvsim) + ".", "",
                  f"Self-check of the peer's RHS against lvsim's (bench/rhs_probe): {self.check_line}", "",
-                 "| program | method | rtol | accuracy (of peak) | worst state | CPU s (median) | wall s (median) | peak RSS MiB | CPU s of each process |",
-                 "|---|---|---|---|---|---|---|---|---|"]
+                 "| program | method | rtol | accuracy (of peak) | worst state | steps | RHS evaluations | CPU s (median) | wall s (median) | peak RSS MiB | CPU s of each process |",
+                 "|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in self.rows:
             prog = "lvsim run" if r["who"] == "lvsim" else "SciPy solve_ivp"
             if r["capped"]:
-                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | not reached: stopped after {self.a.cap:.0f} s wall | | "
+                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | not reached: stopped after {self.a.cap:.0f} s wall | | | | "
                              f"> {r['cpu']:.1f} (lower bound) | | | |")
             elif r["cpu"] is None:
-                lines.append(f"| {prog} | {r['method']} | none of the ladder | | | | | | |")
+                lines.append(f"| {prog} | {r['method']} | none of the ladder | | | | | | | | |")
             else:
-                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | {r['err'][0]:.2e} | {r['err'][1]} | "
+                counts = f"{r['steps']:.0f} | {r['rhs']:.0f}" if r["steps"] is not None else " | "
+                lines.append(f"| {prog} | {r['method']} | {r['rtol']:.0e} | {r['err'][0]:.2e} | {r['err'][1]} | {counts} | "
                              f"{r['cpu']:.3f} | {r['wall']:.3f} | {r['rss']:.0f} | "
                              + ", ".join(f"{c:.3f}" for c in r["cpus"]) + " |")
         lines.append("")
@@ -299,9 +366,23 @@ def main():
     p.add_argument("--out", default="/tmp/lvsim-scipy-bench")
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--cap", type=float, default=300.0, help="seconds per SciPy process before it is stopped")
-    p.add_argument("--methods", nargs="+", default=["DOP853", "LSODA", "RK45", "BDF"])
-    p.add_argument("--doc", default=os.path.join(HERE, "..", "docs", "performance.md"))
+    p.add_argument("--methods", nargs="*", default=["DOP853", "LSODA", "RK45", "BDF"],
+                   help="SciPy methods (none: lvsim only)")
+    p.add_argument("--lvsim", nargs="*", default=LVSIM_DEFAULT, choices=sorted(LVSIM_CANDIDATES),
+                   help="lvsim settings (LVSIM_CANDIDATES)")
+    p.add_argument("--lvsim-repeats", type=int, default=5, help="processes timed per lvsim setting")
+    p.add_argument("--ladder-from", type=float, default=1e-5, help="first rung of every search")
+    p.add_argument("--start", nargs="*", default=[], metavar="NAME=RTOL",
+                   help="first rung of one method's search (a SciPy method or an lvsim setting)")
+    p.add_argument("--doc", default=os.path.join(HERE, "..", "docs", "performance.md"), help="'' : print only")
     a = p.parse_args()
+    try:
+        a.start = {k: float(v) for k, v in (x.split("=", 1) for x in a.start)}
+    except ValueError:
+        p.error("--start takes NAME=RTOL")
+    unknown = set(a.start) - set(a.methods) - set(a.lvsim)
+    if unknown:
+        p.error(f"--start names {', '.join(sorted(unknown))}: not among --methods or --lvsim")
     a.case = os.path.abspath(a.case)
     b = Bench(a)
     b.setup()
@@ -309,7 +390,8 @@ def main():
     b.run_all()
     text = b.table()
     print(text)
-    b.write_doc(text)
+    if a.doc:
+        b.write_doc(text)
     return 0
 
 

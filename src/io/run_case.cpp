@@ -258,6 +258,12 @@ void checkCvode(const TomlSection& s, const CvodeOptions& o) {
   const long qmax = o.method == CvodeMethod::bdf ? 5 : 12;
   if (o.max_order > qmax) s.fail("max_order", "must be 0 (default) or 1.." + std::to_string(qmax) + " for this method");
   if (o.stald && o.method != CvodeMethod::bdf) s.fail("stald", "stability-limit detection applies to BDF only");
+  if (o.nonlinear_solver == NonlinearSolverKind::fixed_point) {
+    for (const char* k : {"linear_solver", "jacobian"})
+      if (s.has(k)) s.fail(k, "is a Newton option, but nonlinear_solver = \"fixed_point\" (no linear solver, no Jacobian)");
+  } else if (s.has("fixed_point_m")) {
+    s.fail("fixed_point_m", "applies to nonlinear_solver = \"fixed_point\" only");
+  }
   if (o.linear_solver == LinearSolverKind::klu && o.jacobian != JacobianKind::analytic)
     s.fail("linear_solver", "klu needs jacobian = \"analytic\" (CVODE has no sparse difference-quotient Jacobian)");
 }

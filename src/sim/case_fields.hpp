@@ -50,6 +50,11 @@ inline const Names<JacobianKind>& jacobianNames() {
   static const Names<JacobianKind> n{{"analytic", JacobianKind::analytic}, {"dq", JacobianKind::dq}};
   return n;
 }
+inline const Names<NonlinearSolverKind>& nonlinearSolverNames() {
+  static const Names<NonlinearSolverKind> n{{"newton", NonlinearSolverKind::newton},
+                                            {"fixed_point", NonlinearSolverKind::fixed_point}};
+  return n;
+}
 inline const Names<BreakpointPolicy>& breakpointNames() {
   static const Names<BreakpointPolicy> n{
       {"ignore", BreakpointPolicy::ignore}, {"stop", BreakpointPolicy::stop}, {"reinit", BreakpointPolicy::reinit}};
@@ -142,6 +147,11 @@ void visitCvodeFields(V& v, Options& o) {
   visitAdaptiveFields(v, o);
   v.integer({"max_order", "1", "largest order (0: 5 for BDF, 12 for Adams)"}, o.max_order, 0, kIntMax);
   v.flag({"stald", "1", "BDF stability-limit detection"}, o.stald);
+  v.choice({"nonlinear_solver", "1",
+            "newton (with linear_solver and jacobian) or fixed_point iteration (neither; non-stiff steps, Adams)"},
+           o.nonlinear_solver, nonlinearSolverNames());
+  v.integer({"fixed_point_m", "1", "fixed_point: Anderson acceleration depth (0: plain iteration)"}, o.fixed_point_m, 0,
+            kIntMax);
   v.choice({"linear_solver", "1", "Newton linear solver (klu needs the analytic Jacobian)"}, o.linear_solver,
            linearSolverNames());
   v.choice({"jacobian", "1", "analytic or difference-quotient Jacobian"}, o.jacobian, jacobianNames());
@@ -154,6 +164,9 @@ void visitArkodeFields(V& v, Options& o) {
   visitAdaptiveFields(v, o);
   v.number({"fixed_step", "s", "> 0: fixed steps, no error control (tables without an embedding need it)"},
            o.fixed_step, Range::nonNegative);
+  v.flag({"mass_matrix", "1",
+          "hand ARKODE the vehicle's M(t) y' = F (false: y' = the CVODE right-hand side, M solved inside it)"},
+         o.mass_matrix);
 }
 
 // The [solver] keys of kind = "rkg" (RkgOptions and the case's coefficient choice). The rule sets

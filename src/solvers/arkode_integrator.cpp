@@ -126,7 +126,7 @@ void validateOptions(const ArkodeOptions& o, HybridOde& model) {
 
 struct ArkodeIntegrator::Impl {
   HybridOde& model;
-  MassMatrixForm* form;  // null: M = I and F = rhs
+  MassMatrixForm* form;  // null (no form, or mass_matrix = false): M = I and F = rhs
   ArkodeOptions opt;
   const ArkodeTable& table;
   int n;
@@ -144,7 +144,7 @@ struct ArkodeIntegrator::Impl {
   SegmentClock clock;
 
   Impl(HybridOde& m, const ArkodeOptions& o)
-      : model(m), form(m.massMatrixForm()), opt(o), table(*findArkodeTable(o.table)), n(m.size()),
+      : model(m), form(o.mass_matrix ? m.massMatrixForm() : nullptr), opt(o), table(*findArkodeTable(o.table)), n(m.size()),
         zero(Eigen::VectorXd::Zero(m.size())), F0(m.size()) {}
   ~Impl() {
     if (mem) ARKStepFree(&mem);

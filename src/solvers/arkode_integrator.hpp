@@ -2,7 +2,7 @@
 // SUNDIALS 6.4.1 ARKODE (ARKStep) over a HybridOde in its mass-matrix form M(t) y' = F(t, y)
 // (model/hybrid_system.hpp, MassMatrixForm): the time-dependent mass matrix is handed to ARKODE
 // (ARKStepSetMassLinearSolver with time_dep, ARKStepSetMassFn) and solved with the equations, no
-// solve inside the right-hand side. A model without that form is integrated as y' = rhs (M = I). Explicit (ERK), diagonally implicit (DIRK) and ImEx tables of
+// solve inside the right-hand side (mass_matrix = false, or a model without that form: y' = rhs, M = I). Explicit (ERK), diagonally implicit (DIRK) and ImEx tables of
 // ARKODE's built-ins by name; root finding, dense output and statistics behind the hybrid driver's
 // AdaptiveStepper interface, so outputs, events and run files are those of the CVODE path.
 // SUNDIALS types stay in the .cpp (pImpl).
@@ -47,6 +47,11 @@ struct ArkodeOptions {
   double h0 = 0, hmin = 0, hmax = 0;
   long max_steps = 500;          // internal steps between output times (as CVODE's mxstep)
   BreakpointPolicy breakpoints = BreakpointPolicy::reinit;
+  // true: the model's mass-matrix form M(t) y' = F (ARKODE solves M, re-evaluated at every new
+  // time: a dense LU per stage time). false: y' = rhs (the model solves M inside its right-hand
+  // side, as for CVODE) and the Hermite interpolant; for an explicit table that is one RHS per
+  // stage and no linear algebra in ARKODE.
+  bool mass_matrix = true;
 };
 
 // Throws std::invalid_argument naming the offending option (an unknown table lists the known).

@@ -4,6 +4,7 @@
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_klu.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -56,6 +57,15 @@ void validateOptions(const CvodeOptions& o, const HybridOde& model) {
   if (o.jacobian == JacobianKind::analytic && !model.hasJacobian()) {
     bad("analytic Jacobian requested but the model has none");
   }
+  if (o.nonlinear_solver == NonlinearSolverKind::fixed_point) {
+    if (o.linear_solver != LinearSolverKind::dense) bad("fixed_point uses no linear solver (linear_solver is Newton's)");
+    if (o.jacobian != JacobianKind::dq) bad("fixed_point uses no Jacobian (jacobian is Newton's)");
+    if (o.fixed_point_m < 0 || o.fixed_point_m > model.size()) {
+      bad("fixed_point_m must be 0.." + std::to_string(model.size()) + " (at most the state count)");
+    }
+  } else if (o.fixed_point_m != 0) {
+    bad("fixed_point_m applies to the fixed_point nonlinear solver only");
+  }
   if (o.linear_solver == LinearSolverKind::klu && o.jacobian != JacobianKind::analytic) {
     bad("klu needs the analytic Jacobian (CVODE has no sparse difference-quotient Jacobian)");
   }
@@ -76,6 +86,7 @@ struct CvodeIntegrator::Impl {
   N_Vector dky = nullptr;               // interpolation result (allocated once)
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
+  SUNNonlinearSolver NLS = nullptr;     // fixed point only (Newton: CVODE's own)
   Eigen::MatrixXd J;                    // the model's dense Jacobian
   Eigen::MatrixXd J_rest;               // KLU: J without the pattern's entries (must be zero)
   std::vector<sunindextype> colptr, rowval;  // fixed CSC pattern (KLU)
@@ -88,6 +99,7 @@ struct CvodeIntegrator::Impl {
   Impl(HybridOde& m, const CvodeOptions& o) : model(m), opt(o), n(m.size()) {}
   ~Impl() {
     if (mem) CVodeFree(&mem);
+    if (NLS) SUNNonlinSolFree(NLS);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
     if (dky) N_VDestroy(dky);
@@ -96,6 +108,8 @@ struct CvodeIntegrator::Impl {
   }
   void buildPattern();
   void setupLinearSolver();
+  void setupFixedPoint();
+  bool newton() const { return opt.nonlinear_solver == NonlinearSolverKind::newton; }
   void updateRoots();
   std::vector<WeightedError> worstComponents() const;
 };
@@ -232,6 +246,12 @@ void Impl::setupLinearSolver() {
   }
 }
 
+void Impl::setupFixedPoint() {
+  NLS = SUNNonlinSol_FixedPoint(y, opt.fixed_point_m, ctx);  // clones y: its vectors get the fast ops
+  if (!NLS) throw std::runtime_error("CVODE: cannot create the fixed-point nonlinear solver");
+  check(CVodeSetNonlinearSolver(mem, NLS), "CVodeSetNonlinearSolver");
+}
+
 void Impl::updateRoots() {
   const int nr = model.numWitnesses();
   check(CVodeRootInit(mem, nr, cvRoots), "CVodeRootInit");
@@ -299,7 +319,11 @@ CvodeIntegrator::CvodeIntegrator(HybridOde& model, const CvodeOptions& opt, doub
   if (opt.h0 > 0) check(CVodeSetInitStep(d.mem, opt.h0), "CVodeSetInitStep");
   if (opt.hmin > 0) check(CVodeSetMinStep(d.mem, opt.hmin), "CVodeSetMinStep");
   if (opt.hmax > 0) check(CVodeSetMaxStep(d.mem, opt.hmax), "CVodeSetMaxStep");
-  d.setupLinearSolver();
+  if (d.newton()) {
+    d.setupLinearSolver();
+  } else {
+    d.setupFixedPoint();
+  }
   d.updateRoots();
   d.t_start = d.t_last = t0;
   d.clock.restart();
@@ -387,13 +411,14 @@ StatMap CvodeIntegrator::segmentStats() const {
   StatMap s;
   auto put = [&](const char* key, int (*get)(void*, long*)) {
     v = 0;
-    get(m, &v);
+    if (get) get(m, &v);
     s[key] = static_cast<double>(v);
   };
   put("steps", CVodeGetNumSteps);
   put("rhs_evals", CVodeGetNumRhsEvals);
-  put("rhs_evals_ls", CVodeGetNumLinRhsEvals);
-  put("jac_evals", CVodeGetNumJacEvals);
+  // Without a linear solver (fixed point) CVLS' getters fail through the error handler: 0.
+  put("rhs_evals_ls", d.newton() ? CVodeGetNumLinRhsEvals : nullptr);
+  put("jac_evals", d.newton() ? CVodeGetNumJacEvals : nullptr);
   put("lin_setups", CVodeGetNumLinSolvSetups);
   put("err_test_fails", CVodeGetNumErrTestFails);
   put("nonlin_iters", CVodeGetNumNonlinSolvIters);
@@ -420,8 +445,10 @@ StepCounters CvodeIntegrator::stepCounters() const {
   StepCounters c;
   CVodeGetNumSteps(m, &c.steps);
   CVodeGetNumRhsEvals(m, &c.rhs_evals);
-  CVodeGetNumLinRhsEvals(m, &c.rhs_evals_ls);
-  CVodeGetNumJacEvals(m, &c.jac_evals);
+  if (impl_->newton()) {  // fixed point: no linear solver, no Jacobian (0)
+    CVodeGetNumLinRhsEvals(m, &c.rhs_evals_ls);
+    CVodeGetNumJacEvals(m, &c.jac_evals);
+  }
   CVodeGetNumErrTestFails(m, &c.err_test_fails);
   CVodeGetNumNonlinSolvConvFails(m, &c.nonlin_conv_fails);
   CVodeGetLastOrder(m, &c.order);

@@ -19,6 +19,10 @@ namespace lvsim {
 enum class CvodeMethod { bdf, adams };
 enum class LinearSolverKind { dense, klu };
 enum class JacobianKind { analytic, dq };
+// Newton (a linear solve with I - gamma J per iteration) or fixed-point (functional) iteration
+// y <- y_n + gamma f(y), which needs neither Jacobian nor linear solver and converges while
+// gamma ||J|| < 1 (a non-stiff problem at the step sizes the accuracy asks for; Adams' use).
+enum class NonlinearSolverKind { newton, fixed_point };
 
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::bdf;
@@ -27,6 +31,10 @@ struct CvodeOptions {
   std::vector<double> atol_vec;  // per-component absolute tolerances (model.size() entries)
   int max_order = 0;             // 0: CVODE's default (5 for BDF, 12 for Adams)
   bool stald = false;            // BDF stability-limit detection (lightly damped modes)
+  NonlinearSolverKind nonlinear_solver = NonlinearSolverKind::newton;
+  int fixed_point_m = 0;         // fixed point: Anderson acceleration depth (0: plain iteration)
+  // The two Newton options below are not used by fixed_point (validateOptions refuses a
+  // non-default value there).
   LinearSolverKind linear_solver = LinearSolverKind::dense;
   // dq: CVODE's difference-quotient Jacobian (dense only: CVODE has no sparse DQ, so KLU requires
   // analytic, built from HybridOde::jacobian on the fixed pattern HybridOde::jacobianPattern).

@@ -189,6 +189,128 @@ TEST(CvodeOptions, RejectsInconsistentChoices) {
   EXPECT_THROW(runHybridCvode(m, Eigen::VectorXd::Zero(3), CvodeOptions{}, d), std::invalid_argument);
 }
 
+// ---------------------------------------------------------------- fixed-point iteration
+
+// Functional iteration needs no Jacobian and no linear solver: the model's Jacobian is never
+// called, CVODE counts no Jacobian and no linear-solver RHS, and every RHS call is an nfe. Same
+// accuracy argument as SmoothProblems (rtol 1e-10: the local errors sum to ~1e-10 per unit time);
+// the iteration converges because h k < 1 at the steps the accuracy asks for (k <= 10 here). Plain
+// (m = 0) and Anderson-accelerated (m = 2) iteration, Adams and BDF.
+struct FixedPointCase {
+  CvodeMethod method;
+  int m;
+};
+
+class FixedPoint : public testing::TestWithParam<FixedPointCase> {
+ protected:
+  CvodeOptions options() const {
+    CvodeOptions o;
+    o.method = GetParam().method;
+    o.nonlinear_solver = NonlinearSolverKind::fixed_point;
+    o.fixed_point_m = GetParam().m;
+    o.rtol = 1e-10;
+    o.atol = 1e-12;
+    o.max_steps = 5000;
+    return o;
+  }
+  static void expectNoNewtonWork(const HybridResult& r, const test::CountedOde& m) {
+    const StatMap& s = r.stats.total;
+    EXPECT_EQ(m.n_jac, 0);
+    EXPECT_EQ(s.at("jac_evals"), 0);
+    EXPECT_EQ(s.at("rhs_evals_ls"), 0);
+    EXPECT_EQ(s.at("lin_setups"), 0);
+    EXPECT_EQ(static_cast<double>(m.n_rhs), s.at("rhs_evals"));
+    EXPECT_GE(s.at("nonlin_iters"), s.at("steps"));  // at least one iteration per step
+  }
+};
+
+TEST_P(FixedPoint, ExponentialDecayMatchesClosedForm) {
+  ExponentialDecay m({1.0, 10.0, 0.1});
+  Eigen::VectorXd y0(3);
+  y0 << 1, 2, -1;
+  DriverOptions d;
+  d.t_final = 2;
+  d.dt_out = 0.05;
+  Recorder rec;
+  const HybridResult r = runHybridCvode(m, y0, options(), d, &rec);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+  ASSERT_EQ(rec.samples.size(), 41u);
+  double err = 0;
+  for (const auto& s : rec.samples) err = std::max(err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff());
+  EXPECT_LT(err, 1e-8);
+  expectNoNewtonWork(r, m);
+}
+
+TEST_P(FixedPoint, HarmonicOscillatorMatchesClosedForm) {
+  HarmonicOscillator m(2 * M_PI);
+  Eigen::VectorXd y0(2);
+  y0 << 1, 0.5;
+  DriverOptions d;
+  d.t_final = 1;
+  d.dt_out = 0.01;
+  Recorder rec;
+  const HybridResult r = runHybridCvode(m, y0, options(), d, &rec);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+  double err = 0;
+  for (const auto& s : rec.samples) err = std::max(err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff() / (2 * M_PI));
+  EXPECT_LT(err, 1e-8);
+  expectNoNewtonWork(r, m);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, FixedPoint,
+                         testing::Values(FixedPointCase{CvodeMethod::adams, 0}, FixedPointCase{CvodeMethod::adams, 2},
+                                         FixedPointCase{CvodeMethod::bdf, 0}),
+                         [](const testing::TestParamInfo<FixedPointCase>& i) {
+                           return std::string(i.param.method == CvodeMethod::bdf ? "Bdf" : "Adams") + "M" +
+                                  std::to_string(i.param.m);
+                         });
+
+// Where the problem is stiff at the step the run must take, the iteration diverges: decay rate
+// k = 1e4 with hmin = 1e-2 gives h k = 100, far outside the iteration's contraction (h k l_0 < 1),
+// so the first step fails to converge at hmin and the run fails with CVODE's flag at t0. Without
+// hmin CVODE cuts the step below 1/k and the same iteration converges: the failure is the forced
+// step's, and it is reported, not hidden.
+TEST(FixedPointFailure, DivergenceOnAStiffProblemIsAConvergenceFailure) {
+  ExponentialDecay m({1e4});
+  DriverOptions d;
+  d.t_final = 1;
+  d.dt_out = 0.1;
+  CvodeOptions o;
+  o.method = CvodeMethod::bdf;
+  o.hmin = 1e-2;
+  o.nonlinear_solver = NonlinearSolverKind::fixed_point;
+  const HybridResult r = runHybridCvode(m, Eigen::VectorXd::Ones(1), o, d);
+  ASSERT_EQ(r.status, RunStatus::failed);
+  EXPECT_EQ(r.failure->flag(), "CV_CONV_FAILURE") << r.message;
+  EXPECT_EQ(r.failure->t(), 0.0);
+  ASSERT_EQ(r.failure->worst().size(), 1u);
+  EXPECT_EQ(r.failure->worst()[0].name, "y0");
+  o.hmin = 0;
+  d.t_final = 1e-2;  // 100 / k: the steps stay below 1/k
+  d.dt_out = 0;
+  o.max_steps = 100000;
+  EXPECT_EQ(runHybridCvode(m, Eigen::VectorXd::Ones(1), o, d).status, RunStatus::ok);
+}
+
+TEST(CvodeOptions, FixedPointRefusesNewtonOptions) {
+  HarmonicOscillator m(1);
+  CvodeOptions o;
+  o.nonlinear_solver = NonlinearSolverKind::fixed_point;
+  EXPECT_NO_THROW(validateOptions(o, m));
+  o.jacobian = JacobianKind::analytic;
+  EXPECT_THROW(validateOptions(o, m), std::invalid_argument);
+  o.jacobian = JacobianKind::dq;
+  o.linear_solver = LinearSolverKind::klu;
+  EXPECT_THROW(validateOptions(o, m), std::invalid_argument);
+  o.linear_solver = LinearSolverKind::dense;
+  o.fixed_point_m = 3;  // deeper than the 2 states
+  EXPECT_THROW(validateOptions(o, m), std::invalid_argument);
+  o.fixed_point_m = 2;
+  EXPECT_NO_THROW(validateOptions(o, m));
+  o.nonlinear_solver = NonlinearSolverKind::newton;  // m without the fixed point
+  EXPECT_THROW(validateOptions(o, m), std::invalid_argument);
+}
+
 TEST(CvodeOptions, PerComponentAtolAndStaldRun) {
   ExponentialDecay m({1.0, 2.0});
   Eigen::VectorXd y0(2);

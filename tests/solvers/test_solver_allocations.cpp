@@ -143,33 +143,55 @@ void expectNoAllocationPerStep(const AllocationWatch& w, const HybridResult& r, 
 // ops table, then the serial content) per evaluation.
 constexpr long kDqJacobianMallocs = 3;
 
-void cvodeCase(CvodeMethod method, LinearSolverKind ls, JacobianKind jac = JacobianKind::analytic) {
+void cvodeRun(const CvodeOptions& o, long per_jacobian) {
   Loop loop(AccelMethod::LU);
+  AllocationWatch w;
+  const HybridResult r = runHybridCvode(loop.v, loop.y0, o, span(), &w);
+  expectNoAllocationPerStep(w, r, per_jacobian);
+  if (o.nonlinear_solver == NonlinearSolverKind::newton)
+    EXPECT_GT(r.stats.total.at("jac_evals"), 0);  // the Jacobian path was taken
+  else
+    EXPECT_GT(r.stats.total.at("nonlin_iters"), 0);  // the fixed-point path was
+  EXPECT_GT(r.stats.total.at("root_evals"), 0);  // and the witness path
+}
+
+void cvodeCase(CvodeMethod method, LinearSolverKind ls, JacobianKind jac = JacobianKind::analytic) {
   CvodeOptions o;
   o.method = method;
   o.rtol = 1e-8;
   o.atol = 1e-10;
   o.jacobian = jac;
   o.linear_solver = ls;
-  AllocationWatch w;
-  const HybridResult r = runHybridCvode(loop.v, loop.y0, o, span(), &w);
-  expectNoAllocationPerStep(w, r, jac == JacobianKind::dq ? kDqJacobianMallocs : 0);
-  EXPECT_GT(r.stats.total.at("jac_evals"), 0);  // the Jacobian path was taken
-  EXPECT_GT(r.stats.total.at("root_evals"), 0);  // and the witness path
+  cvodeRun(o, jac == JacobianKind::dq ? kDqJacobianMallocs : 0);
+}
+
+// The fixed-point solver, plain and with Anderson acceleration (its QR workspace is allocated at
+// creation).
+void cvodeFixedPointCase(int m) {
+  CvodeOptions o;
+  o.method = CvodeMethod::adams;
+  o.rtol = 1e-8;
+  o.atol = 1e-10;
+  o.nonlinear_solver = NonlinearSolverKind::fixed_point;
+  o.fixed_point_m = m;
+  cvodeRun(o, 0);
 }
 
 TEST(SolverAllocations, CvodeBdfDense) { cvodeCase(CvodeMethod::bdf, LinearSolverKind::dense); }
 TEST(SolverAllocations, CvodeAdamsDense) { cvodeCase(CvodeMethod::adams, LinearSolverKind::dense); }
+TEST(SolverAllocations, CvodeAdamsFixedPoint) { cvodeFixedPointCase(0); }
+TEST(SolverAllocations, CvodeAdamsFixedPointAnderson) { cvodeFixedPointCase(2); }
 TEST(SolverAllocations, CvodeBdfKlu) { cvodeCase(CvodeMethod::bdf, LinearSolverKind::klu); }
 TEST(SolverAllocations, CvodeBdfDenseDqJacobian) {
   cvodeCase(CvodeMethod::bdf, LinearSolverKind::dense, JacobianKind::dq);
 }
 
 // ARKODE's implicit tables use its DQ Jacobian (the wrapper has no analytic one).
-void arkodeCase(const std::string& table, long per_jacobian) {
+void arkodeCase(const std::string& table, long per_jacobian, bool mass_matrix = true) {
   Loop loop(AccelMethod::LU);
   ArkodeOptions o;
   o.table = table;
+  o.mass_matrix = mass_matrix;
   o.rtol = 1e-8;
   o.atol = 1e-10;
   AllocationWatch w;
@@ -178,6 +200,7 @@ void arkodeCase(const std::string& table, long per_jacobian) {
 }
 
 TEST(SolverAllocations, ArkodeExplicit) { arkodeCase("ARKODE_DORMAND_PRINCE_7_4_5", 0); }
+TEST(SolverAllocations, ArkodeExplicitWithoutMassMatrix) { arkodeCase("ARKODE_VERNER_8_5_6", 0, false); }
 TEST(SolverAllocations, ArkodeImplicit) { arkodeCase("ARKODE_SDIRK_5_3_4", kDqJacobianMallocs); }
 
 void rkgCase(AccelMethod accel) {
