@@ -33,26 +33,36 @@ const DataProgramResult& referenceTables() {
   return data;
 }
 
-// Adams at rtol 1e-10 with atol_i = rtol max(peak_i, 1e-6 max_j peak_j) (peak_i: the state's
-// largest |value| over the flight, in the state order of `lvsim run --list-states`) is the loosest
-// decade that keeps every state within 1e-6 of its peak against the rtol 1e-12 reference; rtol 1e-9
-// does not (2.5e-6), nor does rtol 1e-10 with the case's scalar atol (1.0003e-6). How it was found:
-// docs/performance.md, "Benchmarks".
-constexpr double kAdamsRtol = 1e-10;
-const std::vector<double> kAdamsAtol = {
-    2.391e-12, 2.070e-07, 2.409e-12, 9.186e-12, 2.347e-12, 1.740e-12, 1.879e-11, 1.584e-11, 1.360e-11, 1.559e-12,
-    2.388e-09, 1.304e-12, 2.958e-11, 4.727e-12, 4.260e-12, 2.359e-11, 1.519e-11, 2.831e-11, 2.558e-12, 2.865e-12,
-    2.383e-12, 1.505e-12, 1.782e-12, 1.771e-10, 2.384e-12, 1.511e-12, 2.383e-12, 1.504e-12};
+// atol_i = rtol s_i with s_i = max(peak_i, 1e-6 max_j peak_j) (peak_i: the state's largest |value|
+// over the flight, in the state order of `lvsim run --list-states`): the scaled absolute tolerance
+// of docs/performance.md, "Benchmarks", where the accuracy of each setting against the rtol 1e-12
+// reference is measured.
+const std::vector<double> kAtolScale = {
+    2.391e-02, 2.070e+03, 2.409e-02, 9.186e-02, 2.347e-02, 1.740e-02, 1.879e-01, 1.584e-01, 1.360e-01, 1.559e-02,
+    2.388e+01, 1.304e-02, 2.958e-01, 4.727e-02, 4.260e-02, 2.359e-01, 1.519e-01, 2.831e-01, 2.558e-02, 2.865e-02,
+    2.383e-02, 1.505e-02, 1.782e-02, 1.771e+00, 2.384e-02, 1.511e-02, 2.383e-02, 1.504e-02};
 
-RunCase bdf() { return referenceCase(); }  // as shipped: BDF, rtol 1e-6, analytic Jacobian
-
-RunCase adams() {
+RunCase adamsAt(double rtol, BreakpointPolicy breakpoints) {
   RunCase c = referenceCase();
   c.cvode.method = CvodeMethod::adams;
-  c.cvode.rtol = kAdamsRtol;
-  c.cvode.atol_vec = kAdamsAtol;
+  c.cvode.rtol = rtol;
+  c.cvode.atol_vec.clear();
+  for (double s : kAtolScale) c.cvode.atol_vec.push_back(rtol * s);
+  c.cvode.breakpoints = breakpoints;
   return c;
 }
+
+// Adams at rtol 1e-10, reinit at every breakpoint: the setting of the first measurements (a
+// decade of margin: 3.0e-7 of peak).
+RunCase adams() { return adamsAt(1e-10, BreakpointPolicy::reinit); }
+
+// The cheapest setting that keeps every state within 1e-6 of its peak (docs/performance.md,
+// "Benchmarks": 5.9e-7 at rtol 3e-10, 2.9e-6 at 1e-9): Adams, Newton with the analytic dense
+// Jacobian (the case's), rtol 3e-10, breakpoints "stop" (CVODE keeps its history across the
+// coefficient and wind knots, where the RHS is continuous; a new segment only at the gain switches).
+RunCase best() { return adamsAt(3e-10, BreakpointPolicy::stop); }
+
+RunCase bdf() { return referenceCase(); }  // as shipped: BDF, rtol 1e-6, analytic Jacobian
 
 RunCase rkg(RkgCoefficients k) {
   RunCase c = referenceCase();
@@ -91,6 +101,7 @@ void flight(benchmark::State& state, const RunCase& c) {
 void BM_FlightBdf(benchmark::State& s) { flight(s, bdf()); }
 void BM_FlightHalfBdf(benchmark::State& s) { flight(s, halfFlight()); }
 void BM_FlightAdams(benchmark::State& s) { flight(s, adams()); }
+void BM_FlightBest(benchmark::State& s) { flight(s, best()); }
 void BM_FlightRkgExact(benchmark::State& s) { flight(s, rkg(RkgCoefficients::Exact)); }
 void BM_FlightRkgTables(benchmark::State& s) { flight(s, rkg(RkgCoefficients::Tables)); }
 
@@ -129,6 +140,7 @@ void BM_ReferenceJacobian(benchmark::State& state) {
 BENCHMARK(BM_FlightBdf)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FlightHalfBdf)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FlightAdams)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlightBest)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FlightRkgExact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FlightRkgTables)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceRhs);

@@ -261,7 +261,7 @@ class Bench:
         solver = {}
         if who == "lvsim" and rtol is not None and not capped:  # the integration alone, from the run file
             with h5py.File(self.o(f"lvsim_{method}_{rtol:.0e}.h5"), "r") as f:
-                solver = {k: float(f["solver"].attrs[k]) for k in ("cpu_time_s", "steps", "rhs_evals", "rhs_evals_ls")}
+                solver = {k: float(f["solver"].attrs.get(k, 0)) for k in ("cpu_time_s", "steps", "rhs_evals", "rhs_evals_ls")}
         r = {"who": who, "method": method, "rtol": rtol, "err": err, "capped": capped, "n": len(runs),
              "solver_cpu": solver.get("cpu_time_s"), "steps": solver.get("steps"),
              "rhs": solver.get("rhs_evals", 0) + solver.get("rhs_evals_ls", 0) if solver else None,

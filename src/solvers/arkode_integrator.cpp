@@ -313,8 +313,10 @@ ArkodeIntegrator::ArkodeIntegrator(HybridOde& model, const ArkodeOptions& opt, d
   }
   // Dense output (grid samples and root finding). With a mass matrix, 6.4.1's Hermite interpolant
   // takes F for y' (measured: 1e-4 errors between steps where the steps are good to 1e-13), so
-  // the Lagrange interpolant (solution values only) is used there.
-  if (d.form) check(ARKStepSetInterpolantType(d.mem, ARK_INTERP_LAGRANGE), "ARKStepSetInterpolantType");
+  // the Lagrange interpolant (solution values only) is used there; also for the vehicle's y' = rhs
+  // form (mass_matrix = false), where the Hermite one of degree 5 erred by 4.2e-8 of peak against
+  // Lagrange's 1.2e-9 (Verner 8(5,6), rtol 1e-11, tests/solvers/test_arkode_forms.cpp).
+  if (model.massMatrixForm()) check(ARKStepSetInterpolantType(d.mem, ARK_INTERP_LAGRANGE), "ARKStepSetInterpolantType");
   check(ARKStepSetInterpolantDegree(d.mem, std::min(ARK_INTERP_MAX_DEGREE, d.table.order)),
         "ARKStepSetInterpolantDegree");
   if (opt.fixed_step > 0) check(ARKStepSetFixedStep(d.mem, opt.fixed_step), "ARKStepSetFixedStep");

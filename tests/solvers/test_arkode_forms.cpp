@@ -64,9 +64,10 @@ HybridResult arkode(bool mass_matrix, Samples& s) {
   return runHybridArkode(v, initialState(v), o, span(), &s);
 }
 
-// rtol 1e-11 for 2 s of a loop whose states are O(1e-3): global errors of order 1e-10 of peak
-// (order 6 with the error per unit time near rtol); the bound 1e-8 leaves a factor 100, and a
-// wrong form (a missing M, a stale M(t)) is off by O(1).
+// rtol 1e-11 for 2 s of the loop: measured 1.5e-9 (mass matrix) and 1.2e-9 (y' = rhs) of peak at
+// the output samples; the bound 1e-8 leaves a factor 7, and a wrong form (a missing M, a stale
+// M(t)) is off by O(1). The samples are interpolated (Lagrange: with the Hermite interpolant the
+// y' = rhs form erred by 4.2e-8, arkode_integrator.cpp).
 TEST(ArkodeForms, BothFormsMatchCvode) {
   ClosedLoopVehicle v = loop();
   CvodeOptions c;
