@@ -2,7 +2,8 @@
 """SciPy's solve_ivp against lvsim on one case, whole processes, at equal accuracy (issue 9).
 
     scipy_bench.py BUILD_DIR [--case CASE] [--out DIR] [--repeats 3] [--cap 300] [--doc docs/performance.md]
-                   [--lvsim NAME ...] [--methods DOP853 ...] [--ladder-from RTOL] [--start NAME=RTOL ...]
+                   [--lvsim NAME ...] [--methods DOP853 ...] [--lvsim-repeats 5] [--ladder-from RTOL]
+                   [--start NAME=RTOL ...] [--from-known]
 
 1. `lvsim data` writes the coefficient file (timed: the Data Program); `rhs_probe --wind` the
    wind angle table; the peer's self-check (bench/scipy_peer.py check) must pass.
@@ -14,8 +15,8 @@
 4. For each method (lvsim: the integrator settings of LVSIM_CANDIDATES named by --lvsim; SciPy:
    DOP853, LSODA, RK45, BDF or the subset --methods) the loosest rtol of the ladder 1e-3, 3e-4,
    1e-4, ... 3e-11 (atol_i = rtol s_i) whose accuracy is <= 1e-6 of peak (search: Bench.search,
-   from 1e-5 or --ladder-from / --start NAME=RTOL: a search started at the rung found before costs
-   two runs, that rung and the looser one that must fail); a SciPy process that takes longer than
+   from 1e-5, --ladder-from, --start NAME=RTOL or --from-known: a search started at the rung found
+   before costs two runs, that rung and the looser one that must fail); a SciPy process that takes longer than
    --cap wall seconds is stopped and reported with the CPU it had used, a lower bound.
 5. The process at that setting timed --repeats times (the search run is the first): CPU time
    (user + sys of the process and its children: start, loading, integration, output) and wall time,
@@ -66,7 +67,14 @@ LVSIM_CANDIDATES = {
     "fehlberg78": arkode("ARKODE_FEHLBERG_13_7_8", mass_matrix=False),
     "dormand-prince": arkode("ARKODE_DORMAND_PRINCE_7_4_5", mass_matrix=False),
 }
-LVSIM_DEFAULT = ["adams-newton", "adams-fp-gains"]
+LVSIM_DEFAULT = ["adams-newton-stop", "adams-newton", "adams-fp", "verner"]
+# The rung each method reached on the reference case (2026-12-17; SciPy's from the run in
+# docs/performance.md, "SciPy peer"): --from-known starts every search there, so a search costs two
+# runs (that rung, and the looser one that must fail) and the whole comparison about 10 minutes.
+KNOWN_RUNGS = {"adams-newton-stop": 3e-10, "adams-newton": 3e-10, "adams-newton-gains": 3e-10, "adams-fp": 3e-10,
+               "adams-fp-stop": 3e-10, "adams-fp-gains": 3e-10, "adams-fp2": 3e-10, "bdf": 3e-11,
+               "verner-mass": 3e-9, "verner": 3e-9, "dormand-prince": 3e-9,
+               "DOP853": 1e-9, "LSODA": 3e-10, "RK45": 1e-9, "BDF": 3e-11}
 # The [solver] keys of the case that a candidate's run keeps (the others are the candidate's).
 KEEP_SOLVER_KEYS = ("state_bound", "max_steps", "h0", "hmin", "hmax", "coefficient_breaks", "wind_breaks")
 GOAL = 1e-6
@@ -251,7 +259,8 @@ class Bench:
 
     def start_of(self, method):
         """The first rung of a method's search: --start NAME=RTOL, else --ladder-from, else 1e-5."""
-        rtol = self.a.start.get(method, self.a.ladder_from)
+        known = KNOWN_RUNGS.get(method, self.a.ladder_from) if self.a.from_known else self.a.ladder_from
+        rtol = self.a.start.get(method, known)
         near = min(LADDER, key=lambda r: abs(np.log(r / rtol)))
         if abs(np.log(near / rtol)) > 1e-6:
             raise SystemExit(f"start rtol {rtol:g} ({method}) is not on the ladder {', '.join(f'{r:g}' for r in LADDER)}")
@@ -374,6 +383,8 @@ def main():
     p.add_argument("--ladder-from", type=float, default=1e-5, help="first rung of every search")
     p.add_argument("--start", nargs="*", default=[], metavar="NAME=RTOL",
                    help="first rung of one method's search (a SciPy method or an lvsim setting)")
+    p.add_argument("--from-known", action="store_true",
+                   help="start each search at the rung found before on the reference case (KNOWN_RUNGS)")
     p.add_argument("--doc", default=os.path.join(HERE, "..", "docs", "performance.md"), help="'' : print only")
     a = p.parse_args()
     try:
