@@ -49,8 +49,8 @@ struct ArkodeOptions {
   BreakpointPolicy breakpoints = BreakpointPolicy::reinit;
   // true: the model's mass-matrix form M(t) y' = F (ARKODE solves M, re-evaluated at every new
   // time: a dense LU per stage time). false: y' = rhs (the model solves M inside its right-hand
-  // side, as for CVODE) and the Hermite interpolant; for an explicit table that is one RHS per
-  // stage and no linear algebra in ARKODE.
+  // side, as for CVODE); for an explicit table that is one RHS per stage and no linear algebra in
+  // ARKODE. Either way a model with the form gets the Lagrange dense output (arkode_integrator.cpp).
   bool mass_matrix = true;
 };
 

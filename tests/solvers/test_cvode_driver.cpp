@@ -106,43 +106,58 @@ class SmoothProblems : public testing::TestWithParam<SolverCase> {
 // rtol 1e-10, atol 1e-12: the global error is at most the sum of the local errors, ~1e-10 per
 // step. The decay contracts them (observed ~1e-10). The undamped oscillator does not: its error
 // grows linearly, about 6e-9 per period for BDF (~320 steps/period), so it is checked over one.
-TEST_P(SmoothProblems, ExponentialDecayMatchesClosedForm) {
-  ExponentialDecay m({1.0, 10.0, 0.1});
+// The two closed-form problems, run with options o: the result, the samples and the largest error
+// of any sample (the oscillator's v scaled by 1 / omega, so both components are O(1)).
+struct ClosedFormRun {
+  HybridResult r;
+  Recorder rec;
+  double err = 0;
+};
+
+ClosedFormRun decayRun(ExponentialDecay& m, const CvodeOptions& o) {
   Eigen::VectorXd y0(3);
   y0 << 1, 2, -1;
   DriverOptions d;
   d.t_final = 2;
   d.dt_out = 0.05;
-  Recorder rec;
-  const HybridResult r = runHybridCvode(m, y0, options(), d, &rec);
-  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  ASSERT_EQ(rec.samples.size(), 41u);
-  double err = 0;
-  for (const auto& s : rec.samples) err = std::max(err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff());
-  EXPECT_LT(err, 1e-8);
-  EXPECT_EQ(rec.samples.back().t, 2.0);
-  expectStatsMatchModel(r, m);
+  ClosedFormRun c;
+  c.r = runHybridCvode(m, y0, o, d, &c.rec);
+  for (const auto& s : c.rec.samples) c.err = std::max(c.err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff());
+  return c;
 }
 
-TEST_P(SmoothProblems, HarmonicOscillatorMatchesClosedForm) {
-  HarmonicOscillator m(2 * M_PI);
+ClosedFormRun oscillatorRun(HarmonicOscillator& m, const CvodeOptions& o, bool sample_steps) {
   Eigen::VectorXd y0(2);
   y0 << 1, 0.5;
   DriverOptions d;
   d.t_final = 1;
   d.dt_out = 0.01;
-  d.sample_steps = true;
-  Recorder rec;
-  const HybridResult r = runHybridCvode(m, y0, options(), d, &rec);
-  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  double err = 0;
-  for (const auto& s : rec.samples) {
-    err = std::max(err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff() / (2 * M_PI));
-  }
-  EXPECT_LT(err, 1e-8);  // x and v / omega are both O(1)
-  expectStatsMatchModel(r, m);
-  EXPECT_EQ(static_cast<double>(rec.steps.size()), r.stats.total.at("steps"));
-  EXPECT_GT(rec.samples.size(), 101u);  // grid + internal steps
+  d.sample_steps = sample_steps;
+  ClosedFormRun c;
+  c.r = runHybridCvode(m, y0, o, d, &c.rec);
+  for (const auto& s : c.rec.samples)
+    c.err = std::max(c.err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff() / (2 * M_PI));
+  return c;
+}
+
+TEST_P(SmoothProblems, ExponentialDecayMatchesClosedForm) {
+  ExponentialDecay m({1.0, 10.0, 0.1});
+  const ClosedFormRun c = decayRun(m, options());
+  ASSERT_EQ(c.r.status, RunStatus::ok) << c.r.message;
+  ASSERT_EQ(c.rec.samples.size(), 41u);
+  EXPECT_LT(c.err, 1e-8);
+  EXPECT_EQ(c.rec.samples.back().t, 2.0);
+  expectStatsMatchModel(c.r, m);
+}
+
+TEST_P(SmoothProblems, HarmonicOscillatorMatchesClosedForm) {
+  HarmonicOscillator m(2 * M_PI);
+  const ClosedFormRun c = oscillatorRun(m, options(), true);
+  ASSERT_EQ(c.r.status, RunStatus::ok) << c.r.message;
+  EXPECT_LT(c.err, 1e-8);  // x and v / omega are both O(1)
+  expectStatsMatchModel(c.r, m);
+  EXPECT_EQ(static_cast<double>(c.rec.steps.size()), c.r.stats.total.at("steps"));
+  EXPECT_GT(c.rec.samples.size(), 101u);  // grid + internal steps
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -226,35 +241,19 @@ class FixedPoint : public testing::TestWithParam<FixedPointCase> {
 
 TEST_P(FixedPoint, ExponentialDecayMatchesClosedForm) {
   ExponentialDecay m({1.0, 10.0, 0.1});
-  Eigen::VectorXd y0(3);
-  y0 << 1, 2, -1;
-  DriverOptions d;
-  d.t_final = 2;
-  d.dt_out = 0.05;
-  Recorder rec;
-  const HybridResult r = runHybridCvode(m, y0, options(), d, &rec);
-  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  ASSERT_EQ(rec.samples.size(), 41u);
-  double err = 0;
-  for (const auto& s : rec.samples) err = std::max(err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff());
-  EXPECT_LT(err, 1e-8);
-  expectNoNewtonWork(r, m);
+  const ClosedFormRun c = decayRun(m, options());
+  ASSERT_EQ(c.r.status, RunStatus::ok) << c.r.message;
+  ASSERT_EQ(c.rec.samples.size(), 41u);
+  EXPECT_LT(c.err, 1e-8);
+  expectNoNewtonWork(c.r, m);
 }
 
 TEST_P(FixedPoint, HarmonicOscillatorMatchesClosedForm) {
   HarmonicOscillator m(2 * M_PI);
-  Eigen::VectorXd y0(2);
-  y0 << 1, 0.5;
-  DriverOptions d;
-  d.t_final = 1;
-  d.dt_out = 0.01;
-  Recorder rec;
-  const HybridResult r = runHybridCvode(m, y0, options(), d, &rec);
-  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  double err = 0;
-  for (const auto& s : rec.samples) err = std::max(err, (s.y - m.exact(s.t, y0)).cwiseAbs().maxCoeff() / (2 * M_PI));
-  EXPECT_LT(err, 1e-8);
-  expectNoNewtonWork(r, m);
+  const ClosedFormRun c = oscillatorRun(m, options(), false);
+  ASSERT_EQ(c.r.status, RunStatus::ok) << c.r.message;
+  EXPECT_LT(c.err, 1e-8);
+  expectNoNewtonWork(c.r, m);
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, FixedPoint,
