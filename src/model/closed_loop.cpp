@@ -778,9 +778,15 @@ void ClosedLoopVehicle::setMode(int m) {
 
 // A gain switch that ends the current segment is seen from the left: the smooth extension of the
 // segment's own piece (an integrator stopping exactly at the switch must not see the new gains).
-Gains ClosedLoopVehicle::gainsAt(double t) const {
+// The value depends on t and on the segment's start only, so it is kept for the evaluations at
+// one time (the RHS calls of a stage, the Jacobian's columns, the recorder) and recomputed when
+// either changes: the same value at a switch time as computing it at every call.
+const Gains& ClosedLoopVehicle::gainsAt(double t) {
+  if (t == gains_t_ && segment_t0_ == gains_t0_) return gains_;
   const bool ends_segment = t > segment_t0_ && std::binary_search(gain_breaks_.begin(), gain_breaks_.end(), t);
-  return ends_segment ? control_.gains.leftLimit(t) : control_.gains.evaluate(t);
+  gains_ = ends_segment ? control_.gains.leftLimit(t) : control_.gains.evaluate(t);
+  gains_t_ = t, gains_t0_ = segment_t0_;
+  return gains_;
 }
 
 std::vector<double> ClosedLoopVehicle::breakpoints(double t0, double t1) const {

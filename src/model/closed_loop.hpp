@@ -269,7 +269,7 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   void contact(double t, Eigen::VectorXd& y, int s, EventRecord& ev);
   void release(double t, Eigen::VectorXd& y, EventRecord& ev);
   double absAlpha(double t, const double* y);
-  Gains gainsAt(double t) const;
+  const Gains& gainsAt(double t);
   void stateLabels(std::vector<std::string>& names, std::vector<std::string>& units) const;
 
   CoefficientTable table_;
@@ -293,6 +293,9 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   bool k_free_ok_ = false, k_locked_ok_ = false;  // the set is that of cache_t_
   Eigen::PartialPivLU<Mat9> lu_free_, lu_held_;     // LU of M at cache_t_ (massLu)
   bool lu_free_ok_ = false, lu_held_ok_ = false;
+  // The gains at gains_t_ in the segment that began at gains_t0_ (gainsAt; NaN: none yet).
+  double gains_t_ = std::numeric_limits<double>::quiet_NaN(), gains_t0_ = 0;
+  Gains gains_{};
   Eigen::VectorXd work_;
   // Work vectors sized once (the RHS, Jacobian and mass-matrix paths allocate nothing): jacobian()'s
   // unit vector and column (the column also massMatrix()'s), and y = 0.
