@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace lvsim {
 namespace {
@@ -64,6 +65,16 @@ std::complex<double> TransferFunction::eval(std::complex<double> s) const {
 
 TransferFunction operator*(const TransferFunction& a, const TransferFunction& b) {
   return TransferFunction{polyMul(a.num, b.num), polyMul(a.den, b.den), a.gain * b.gain};
+}
+
+LinearBlock::LinearBlock(StateSpace ss) : ss_(std::move(ss)), n_(static_cast<int>(ss_.size())) {
+  if (n_ > kMaxStates)
+    throw std::invalid_argument("LinearBlock: " + std::to_string(n_) + " states, at most " +
+                                std::to_string(kMaxStates));
+  for (int i = 0; i < n_; ++i) {
+    b_[static_cast<std::size_t>(i)] = ss_.B(i), c_[static_cast<std::size_t>(i)] = ss_.C(i);
+    for (int j = 0; j < n_; ++j) a_[static_cast<std::size_t>(i * kMaxStates + j)] = ss_.A(i, j);
+  }
 }
 
 StateSpace realize(const TransferFunction& tf) {

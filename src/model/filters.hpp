@@ -3,6 +3,7 @@
 // Transfer functions are realised in the controllable (phase-variable) companion form, either as one
 // section or as a cascade of the unit-DC-gain 1st/2nd-order factors the seed prints.
 #include <Eigen/Dense>
+#include <array>
 #include <complex>
 #include <limits>
 #include <string>
@@ -92,29 +93,60 @@ constexpr double actuatorK_A = 3.3e3 * 2547.0 / (1188.0 * 7090.0);  // DC gain 0
 // K_A [(s^2 + 5.35 s + 2547)/2547]/[(s^2 + 29.9 s + 1188)/1188] [7090/(s^2 + 135 s + 7090)].
 Cascade makeActuator();
 
-// A realisation evaluated in the RHS without allocation: the caller owns the state arrays.
+// A realisation evaluated in the RHS without allocation: the caller owns the state arrays. The
+// blocks are small (1-6 states), so A and B are kept in fixed-size arrays and the product is a
+// plain loop: a dynamic-size Eigen product cost more in dispatch than in arithmetic. The loop sums
+// in Eigen's order (from 0, over the columns in turn, then + B u), so the same values.
 class LinearBlock {
  public:
-  LinearBlock() = default;
-  explicit LinearBlock(StateSpace ss) : ss_(std::move(ss)), c_(ss_.C.transpose()) {}
+  static constexpr int kMaxStates = 8;
 
-  Eigen::Index size() const { return ss_.size(); }
+  LinearBlock() = default;
+  // Throws std::invalid_argument if the realisation has more than kMaxStates states.
+  explicit LinearBlock(StateSpace ss);
+
+  Eigen::Index size() const { return n_; }
   const StateSpace& stateSpace() const { return ss_; }
 
   // xdot = A x + B u; x and xdot point to size() doubles and must not overlap.
   void derivative(const double* x, double u, double* xdot) const {
-    const Eigen::Map<const Eigen::VectorXd> xm(x, size());
-    Eigen::Map<Eigen::VectorXd> xd(xdot, size());
-    xd.noalias() = ss_.A.lazyProduct(xm) + ss_.B * u;  // coefficient-wise: no temporaries
+    for (int i = 0; i < n_; ++i) {
+      const double* a = &a_[static_cast<std::size_t>(i * kMaxStates)];
+      double s = 0.0;
+      for (int j = 0; j < n_; ++j) s += a[j] * x[j];
+      xdot[i] = s + b_[static_cast<std::size_t>(i)] * u;
+    }
   }
-  // y = C x + D u.
+  // y = C x + D u. C x is summed in the order of Eigen's vectorised dot product on SSE2 (the
+  // previous c.dot(x)): pairs (c_k x_k, c_k+1 x_k+1) summed lane-wise in two accumulators over
+  // blocks of 4, the accumulators added, a last pair, the two lanes, then the odd element.
   double output(const double* x, double u) const {
-    return c_.dot(Eigen::Map<const Eigen::VectorXd>(x, size())) + ss_.D * u;
+    double p[kMaxStates];
+    for (int k = 0; k < n_; ++k) p[k] = c_[static_cast<std::size_t>(k)] * x[k];
+    return dotOfProducts(p) + ss_.D * u;
   }
 
  private:
   StateSpace ss_;
-  Eigen::VectorXd c_;  // C as a column, for dot()
+  int n_ = 0;
+  std::array<double, kMaxStates * kMaxStates> a_{};  // A row-major, row stride kMaxStates
+  std::array<double, kMaxStates> b_{};
+  std::array<double, kMaxStates> c_{};
+
+  double dotOfProducts(const double* p) const {
+    if (n_ < 2) return n_ == 1 ? p[0] : 0.0;
+    const int end2 = n_ / 4 * 4, end = n_ / 2 * 2;
+    double a0 = p[0], a1 = p[1];
+    if (end > 2) {
+      double b0 = p[2], b1 = p[3];
+      for (int k = 4; k < end2; k += 4) a0 += p[k], a1 += p[k + 1], b0 += p[k + 2], b1 += p[k + 3];
+      a0 += b0, a1 += b1;
+      if (end > end2) a0 += p[end2], a1 += p[end2 + 1];
+    }
+    double s = a0 + a1;
+    for (int k = end; k < n_; ++k) s += p[k];
+    return s;
+  }
 };
 
 }  // namespace lvsim
