@@ -518,11 +518,10 @@ void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, con
 }
 
 void ClosedLoopVehicle::requireFinite(double t, const double* ydot) const {
-  // x * 0 is 0 for a finite x and NaN otherwise: one sum tells whether all are finite (a branch
-  // per element cost 220 instructions per RHS call); the loop below names the first that is not.
-  double zero = 0.0;
-  for (int i = 0; i < n_; ++i) zero += ydot[i] * 0.0;
-  if (zero == 0.0) return;
+  // x * 0 is 0 for a finite x and NaN otherwise: one (vectorised) sum tells whether all are
+  // finite (a branch per element cost 220 instructions per RHS call); the loop below names the
+  // first that is not.
+  if ((Eigen::Map<const Eigen::ArrayXd>(ydot, n_) * 0.0).sum() == 0.0) return;
   for (int i = 0; i < n_; ++i)
     if (!std::isfinite(ydot[i]))
       throw std::runtime_error("closed loop: non-finite derivative of " + stateNames()[i] + " at t = " +

@@ -7,6 +7,7 @@
 #include <complex>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -109,21 +110,14 @@ class LinearBlock {
   const StateSpace& stateSpace() const { return ss_; }
 
   // xdot = A x + B u; x and xdot point to size() doubles and must not overlap.
-  void derivative(const double* x, double u, double* xdot) const {
-    for (int i = 0; i < n_; ++i) {
-      const double* a = &a_[static_cast<std::size_t>(i * kMaxStates)];
-      double s = 0.0;
-      for (int j = 0; j < n_; ++j) s += a[j] * x[j];
-      xdot[i] = s + b_[static_cast<std::size_t>(i)] * u;
-    }
-  }
+  void derivative(const double* x, double u, double* xdot) const { dispatch([&](auto n) { derivativeN<decltype(n)::value>(x, u, xdot); }); }
   // y = C x + D u. C x is summed in the order of Eigen's vectorised dot product on SSE2 (the
   // previous c.dot(x)): pairs (c_k x_k, c_k+1 x_k+1) summed lane-wise in two accumulators over
   // blocks of 4, the accumulators added, a last pair, the two lanes, then the odd element.
   double output(const double* x, double u) const {
-    double p[kMaxStates];
-    for (int k = 0; k < n_; ++k) p[k] = c_[static_cast<std::size_t>(k)] * x[k];
-    return dotOfProducts(p) + ss_.D * u;
+    double y = 0.0;
+    dispatch([&](auto n) { y = dotN<decltype(n)::value>(x); });
+    return y + ss_.D * u;
   }
 
  private:
@@ -133,19 +127,51 @@ class LinearBlock {
   std::array<double, kMaxStates> b_{};
   std::array<double, kMaxStates> c_{};
 
-  double dotOfProducts(const double* p) const {
-    if (n_ < 2) return n_ == 1 ? p[0] : 0.0;
-    const int end2 = n_ / 4 * 4, end = n_ / 2 * 2;
-    double a0 = p[0], a1 = p[1];
-    if (end > 2) {
-      double b0 = p[2], b1 = p[3];
-      for (int k = 4; k < end2; k += 4) a0 += p[k], a1 += p[k + 1], b0 += p[k + 2], b1 += p[k + 3];
-      a0 += b0, a1 += b1;
-      if (end > end2) a0 += p[end2], a1 += p[end2 + 1];
+  // f(std::integral_constant<int, size()>): the loops below with a compile-time size, unrolled.
+  template <class F>
+  void dispatch(F&& f) const {
+    switch (n_) {
+      case 1: return f(std::integral_constant<int, 1>{});
+      case 2: return f(std::integral_constant<int, 2>{});
+      case 3: return f(std::integral_constant<int, 3>{});
+      case 4: return f(std::integral_constant<int, 4>{});
+      case 5: return f(std::integral_constant<int, 5>{});
+      case 6: return f(std::integral_constant<int, 6>{});
+      case 7: return f(std::integral_constant<int, 7>{});
+      case 8: return f(std::integral_constant<int, 8>{});
+      default: return f(std::integral_constant<int, 0>{});
     }
-    double s = a0 + a1;
-    for (int k = end; k < n_; ++k) s += p[k];
-    return s;
+  }
+  template <int N>
+  void derivativeN(const double* x, double u, double* xdot) const {
+    for (int i = 0; i < N; ++i) {
+      const double* a = &a_[static_cast<std::size_t>(i * kMaxStates)];
+      double s = 0.0;
+      for (int j = 0; j < N; ++j) s += a[j] * x[j];
+      xdot[i] = s + b_[static_cast<std::size_t>(i)] * u;
+    }
+  }
+  template <int N>
+  double dotN(const double* x) const {
+    if constexpr (N == 0) {
+      return 0.0;
+    } else if constexpr (N == 1) {
+      return c_[0] * x[0];
+    } else {
+      double p[N];
+      for (int k = 0; k < N; ++k) p[k] = c_[static_cast<std::size_t>(k)] * x[k];
+      constexpr int end2 = N / 4 * 4, end = N / 2 * 2;
+      double a0 = p[0], a1 = p[1];
+      if constexpr (N >= 4) {
+        double b0 = p[2], b1 = p[3];
+        for (int k = 4; k < end2; k += 4) a0 += p[k], a1 += p[k + 1], b0 += p[k + 2], b1 += p[k + 3];
+        a0 += b0, a1 += b1;
+        if constexpr (end > end2) a0 += p[end2], a1 += p[end2 + 1];
+      }
+      double s = a0 + a1;
+      for (int k = end; k < N; ++k) s += p[k];
+      return s;
+    }
   }
 };
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "lvsim/model/filters.hpp"
@@ -272,4 +273,30 @@ TEST(Filters, BadParametersThrow) {
   EXPECT_THROW(realize({{1.0, 1.0, 1.0}, {1.0, 1.0}, 1.0}), std::invalid_argument);  // n > m
   EXPECT_THROW(realize({{2.0}, {1.0, 1.0}, 1.0}), std::invalid_argument);            // not B.38
   EXPECT_THROW(realize({{1.0}, {1.0, 0.0}, 1.0}), std::invalid_argument);            // B_m = 0
+}
+
+TEST(Filters, LinearBlockSumsInEigensOrder) {
+  // The plain loops of LinearBlock replace A x + B u and C.dot(x) of Eigen; they sum in the same
+  // order, so the values are the same bit for bit (the reference runs' results did not change).
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> N(0, 1);
+  for (int n = 0; n <= LinearBlock::kMaxStates; ++n)
+    for (int rep = 0; rep < 200; ++rep) {
+      StateSpace ss{Eigen::MatrixXd(n, n), Eigen::VectorXd(n), Eigen::RowVectorXd(n), N(rng)};
+      for (int i = 0; i < n; ++i) {
+        ss.B(i) = N(rng), ss.C(i) = N(rng);
+        for (int j = 0; j < n; ++j) ss.A(i, j) = N(rng);
+      }
+      const LinearBlock blk(ss);
+      Eigen::VectorXd x(n), ref(n), got(n);
+      for (int i = 0; i < n; ++i) x(i) = N(rng);
+      const double u = N(rng);
+      ref.noalias() = ss.A.lazyProduct(x) + ss.B * u;
+      blk.derivative(x.data(), u, got.data());
+      const Eigen::VectorXd c = ss.C.transpose();
+      ASSERT_TRUE(ref == got) << "n = " << n;
+      ASSERT_EQ(blk.output(x.data(), u), c.dot(x) + ss.D * u) << "n = " << n;
+    }
+  EXPECT_THROW(LinearBlock(realize({{1.0}, std::vector<double>(LinearBlock::kMaxStates + 2, 1.0), 1.0})),
+               std::invalid_argument);
 }
