@@ -2,6 +2,8 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -9,23 +11,32 @@ namespace lvsim {
 
 namespace {
 
-// The elimination is carried in long double and each coefficient rounded once: at some nodes the
-// Q pivot A_ee A_se^-1 A_ss - A_es cancels to a few digits, and in double that rounding made the
-// cascade differ from the LU solve by up to 1e-11 of its componentwise error scale (measured on
-// the small test vehicle at t = 80 s; 2e-13 in long double, tests/io/test_data_program.cpp).
-using Real = long double;
-using RMat3 = Eigen::Matrix<Real, 3, 3>;
-using RVec3 = Eigen::Matrix<Real, 3, 1>;
-
-// The four 3x3 blocks left after eliminating beta'', Y'' and phi'' (notes §4, steps 1-3).
-struct Blocks {
-  RMat3 A_ee, A_es, A_se, A_ss;
-};
-
 double conditionNumber(const Mat3& A) {
   Eigen::JacobiSVD<Mat3> svd(A);
   const auto& s = svd.singularValues();
   return s(2) > 0 ? s(0) / s(2) : std::numeric_limits<double>::infinity();
+}
+
+// The Q pivot A_ee A_se^-1 A_ss - A_es and its inverse in long double, rounded once. At some
+// nodes the pivot cancels to a few digits: computed in double, that rounding made the cascade
+// differ from the LU solve by up to 1e-11 of its componentwise error scale (the small test vehicle
+// at t = 80 s, tests/io/test_data_program.cpp). Its inputs may be double: measured under 1e-13
+// relative perturbations of every Section 2 coefficient (200 draws), the whole elimination in
+// long double and only this step in long double give the same spread of that error (median 3.0e-13
+// and 3.1e-13 of the scale, max 1.06e-12 and 0.94e-12), everything in double median 2.2e-12, max
+// 1.0e-11 (docs/performance.md, "RKG exact").
+Mat3 qPivotInverse(const Mat3& Kslosh, const Mat3& A_ss, const Mat3& A_es, double t, bool check_conditioning) {
+  using LMat3 = Eigen::Matrix<long double, 3, 3>;
+  LMat3 Qm_inv;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      long double s = -static_cast<long double>(A_es(i, j));
+      for (int k = 0; k < 3; ++k) s += static_cast<long double>(Kslosh(i, k)) * static_cast<long double>(A_ss(k, j));
+      Qm_inv(i, j) = s;
+    }
+  if (check_conditioning && conditionNumber(Qm_inv.cast<double>()) > 1e14)
+    throw std::domain_error("cascade Q matrix is singular at t = " + std::to_string(t) + " s");
+  return Qm_inv.inverse().cast<double>();
 }
 
 }  // namespace
@@ -37,67 +48,69 @@ CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_co
   out.locked = locked;
   auto& K = out.K;
   // Held on the stop the engine columns vanish: B_E = C_E = D_E = 0 in every closed form.
-  const Real B_E = locked ? 0.0 : c.B_E, C_E = locked ? 0.0 : c.C_E, L_E = c.L_E, J_E = c.J_E;
-  const RVec3 D_E = locked ? RVec3::Zero() : RVec3(c.D_E.cast<Real>());
-  const RVec3 K_E = c.K_E.cast<Real>(), Nbar_tl = c.Nbar_tl.cast<Real>();
+  const double B_E = locked ? 0.0 : c.B_E, C_E = locked ? 0.0 : c.C_E, L_E = c.L_E, J_E = c.J_E;
+  const Vec3 D_E = locked ? Vec3::Zero() : Vec3(c.D_E);
+  const Vec3& K_E = c.K_E;
+  const Vec3& Nbar_tl = c.Nbar_tl;
 
-  const Real kappa = 1.0L / (1.0L - B_E * L_E);
-  const Real d = 1.0L + C_E * J_E * kappa;
-  const RVec3 e = c.G_E.cast<Real>() - D_E * J_E * kappa;
-  const Real K130 = kappa * B_E * J_E;
-
-  K[86] = double(B_E) * c.Nbar_E, K[87] = double(B_E) * c.N_E, K[88] = double(B_E) * c.P_E;
-  K[89] = double(C_E) * c.Nbar_E, K[90] = double(C_E) * c.N_E, K[91] = double(C_E) * c.P_E;
-  for (int i = 0; i < kModes; ++i) {
-    const double D = static_cast<double>(D_E(i));
-    K[92 + 3 * i] = D * c.Nbar_E, K[93 + 3 * i] = D * c.N_E, K[94 + 3 * i] = D * c.P_E;
-    K[102 + i] = static_cast<double>(D_E(i) * L_E * kappa);
-  }
-  K[101] = static_cast<double>(C_E * L_E * kappa);
-  K[105] = static_cast<double>(kappa);
-  K[123] = static_cast<double>(1.0L / d);
-  K[130] = static_cast<double>(K130);
-
-  RVec3 K124, K127, K131, K134;  // rows of the phi'' and Y'' back-substitution
+  const double kappa = 1.0 / (1.0 - B_E * L_E);
+  const double d = 1.0 + C_E * J_E * kappa;
+  const double K130 = kappa * B_E * J_E;
+  Vec3 e, K124, K127, K131, K134, u;  // rows of the phi'' and Y'' back-substitution
   for (int k = 0; k < 3; ++k) {
+    e(k) = c.G_E(k) - D_E(k) * J_E * kappa;
     K124(k) = C_E * K_E(k) * kappa / d;
-    K127(k) = (Real(c.Nbar_rl(k)) - C_E * L_E * kappa * Nbar_tl(k)) / d;
+    K127(k) = (c.Nbar_rl(k) - C_E * L_E * kappa * Nbar_tl(k)) / d;
     K131(k) = kappa * B_E * K_E(k);
     K134(k) = kappa * Nbar_tl(k);
-    K[124 + k] = double(K124(k)), K[127 + k] = double(K127(k)), K[131 + k] = double(K131(k)), K[134 + k] = double(K134(k));
-    K[108 + k] = static_cast<double>(e(k) / d);
-    K[111 + k] = static_cast<double>((Real(c.Ubar_sl(k)) + K130) / d);
+    u(k) = c.Ubar_sl(k) + K130;
   }
-  const RVec3 u = c.Ubar_sl.cast<Real>().array() + K130;
-  const RVec3 ones = RVec3::Ones();
 
-  Blocks b;
-  b.A_ee = RMat3::Identity() - kappa * D_E * K_E.transpose() - e * K124.transpose();
-  b.A_es = c.Nbar_bl.cast<Real>() + kappa * L_E * D_E * Nbar_tl.transpose() - e * K127.transpose();
-  b.A_se = c.Gbar_sl.cast<Real>() + ones * K131.transpose() - u * K124.transpose();
-  b.A_ss = RMat3::Identity() - ones * K134.transpose() - u * K127.transpose();
+  K[86] = B_E * c.Nbar_E, K[87] = B_E * c.N_E, K[88] = B_E * c.P_E;
+  K[89] = C_E * c.Nbar_E, K[90] = C_E * c.N_E, K[91] = C_E * c.P_E;
+  for (int i = 0; i < kModes; ++i) {
+    K[92 + 3 * i] = D_E(i) * c.Nbar_E, K[93 + 3 * i] = D_E(i) * c.N_E, K[94 + 3 * i] = D_E(i) * c.P_E;
+    K[102 + i] = D_E(i) * L_E * kappa;
+  }
+  K[101] = C_E * L_E * kappa;
+  K[105] = kappa;
+  K[123] = 1.0 / d;
+  K[130] = K130;
+  for (int k = 0; k < 3; ++k) {
+    K[124 + k] = K124(k), K[127 + k] = K127(k), K[131 + k] = K131(k), K[134 + k] = K134(k);
+    K[108 + k] = e(k) / d;
+    K[111 + k] = u(k) / d;
+  }
+
+  // The four 3x3 blocks left after eliminating beta'', Y'' and phi'' (notes §4, steps 1-3).
+  Mat3 A_ee, A_es, A_se, A_ss;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double I = i == j ? 1.0 : 0.0;
+      A_ee(i, j) = I - kappa * D_E(i) * K_E(j) - e(i) * K124(j);
+      A_es(i, j) = c.Nbar_bl(i, j) + kappa * L_E * D_E(i) * Nbar_tl(j) - e(i) * K127(j);
+      A_se(i, j) = c.Gbar_sl(i, j) + K131(j) - u(i) * K124(j);
+      A_ss(i, j) = I - K134(j) - u(i) * K127(j);
+    }
 
   if (check_conditioning) {
-    out.cond_A_se = conditionNumber(b.A_se.cast<double>());
+    out.cond_A_se = conditionNumber(A_se);
     if (!std::isfinite(out.cond_A_se) || out.cond_A_se > 1e12)
       throw std::domain_error("slosh-station pivot matrix A_se is singular (cond = " +
                               std::to_string(out.cond_A_se) + ") at t = " + std::to_string(c.t) + " s");
   }
-  const RMat3 A_se_inv = b.A_se.inverse();
-  const RMat3 Keta = -A_se_inv * b.A_ss;  // B.30, row = mode i
-  const RMat3 Kslosh = b.A_ee * A_se_inv; // B.26-B.28
-  const RMat3 Qm_inv = b.A_ee * A_se_inv * b.A_ss - b.A_es;
-  if (check_conditioning && conditionNumber(Qm_inv.cast<double>()) > 1e14)
-    throw std::domain_error("cascade Q matrix is singular at t = " + std::to_string(c.t) + " s");
-  const RMat3 Qm = Qm_inv.inverse();
+  const Mat3 A_se_inv = A_se.inverse();
+  const Mat3 Keta = -A_se_inv * A_ss;  // B.30, row = mode i
+  const Mat3 Kslosh = A_ee * A_se_inv; // B.26-B.28
+  const Mat3 Qm = qPivotInverse(Kslosh, A_ss, A_es, c.t, check_conditioning);
 
   const int etaK[3][3] = {{106, 107, 67}, {68, 69, 70}, {71, 72, 73}};  // notes E25
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      K[etaK[i][j]] = static_cast<double>(Keta(i, j));
-      K[114 + 3 * i + j] = static_cast<double>(Kslosh(i, j));
-      out.C(j, i) = -static_cast<double>(A_se_inv(i, j));
-      out.Q[1 + 3 * j + i] = static_cast<double>(Qm(i, j));  // column-major
+      K[etaK[i][j]] = Keta(i, j);
+      K[114 + 3 * i + j] = Kslosh(i, j);
+      out.C(j, i) = -A_se_inv(i, j);
+      out.Q[1 + 3 * j + i] = Qm(i, j);  // column-major
     }
   for (int k = 0; k < 3; ++k) {
     K[137 + k] = c.Y_a(k);
