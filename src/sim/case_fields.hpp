@@ -152,6 +152,9 @@ void visitCvodeFields(V& v, Options& o) {
            o.nonlinear_solver, nonlinearSolverNames());
   v.integer({"fixed_point_m", "1", "fixed_point: Anderson acceleration depth (0: plain iteration)"}, o.fixed_point_m, 0,
             kIntMax);
+  // Newton's keys only with Newton, so that /config of a fixed-point run names no linear solver
+  // or Jacobian (readers: nonlinear_solver is read just above; checkCvode refuses them by name).
+  if (o.nonlinear_solver != NonlinearSolverKind::newton) return;
   v.choice({"linear_solver", "1", "Newton linear solver (klu needs the analytic Jacobian)"}, o.linear_solver,
            linearSolverNames());
   v.choice({"jacobian", "1", "analytic or difference-quotient Jacobian"}, o.jacobian, jacobianNames());

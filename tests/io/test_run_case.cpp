@@ -145,6 +145,21 @@ TEST(RunCase, AttributesRoundTrip) {
   for (const auto& [k, v] : a) EXPECT_FALSE(v.empty() && k != "aero.table" && k != "coefficient_file") << k;
 }
 
+// /config names only the options the chosen nonlinear solver uses: a fixed-point run has no
+// linear solver and no Jacobian (the Newton case above records both).
+TEST(RunCase, FixedPointConfigHasNoNewtonKeys) {
+  TempCase tc("fixed_point");
+  const std::string f = tc.caseFile("[control]\noption = 1\n" + kFilters +
+                                    "[control.gains]\nform = \"steps\"\na0 = [0.9]\na1 = [0.69]\n"
+                                    "[solver]\nmethod = \"adams\"\nnonlinear_solver = \"fixed_point\"\n"
+                                    "fixed_point_m = 2\n");
+  const auto a = runCaseAttributes(readRunCase(f));
+  EXPECT_EQ(a.at("solver.nonlinear_solver"), "fixed_point");
+  EXPECT_EQ(a.at("solver.fixed_point_m"), "2");
+  EXPECT_EQ(a.count("solver.jacobian"), 0u);
+  EXPECT_EQ(a.count("solver.linear_solver"), 0u);
+}
+
 TEST(RunCase, RkgCaseAndB4Gains) {
   TempCase tc("rkg");
   const std::string f = tc.caseFile(R"(
