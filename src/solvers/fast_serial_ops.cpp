@@ -352,35 +352,100 @@ void installMatrixOps(SUNMatrix A) {
 
 // ---- sundials_dense.c: LU with partial pivoting on the column array a (m x n), pivots p
 
-Index denseGETRF(Real** a, Index m, Index n, Index* p) {  // SUNDlsMat_denseGETRF
-  for (Index k = 0; k < n; k++) {
-    Real* col_k = a[k];
-    Index l = k;  // pivot row
-    for (Index i = k + 1; i < m; i++)
-      if (std::fabs(col_k[i]) > std::fabs(col_k[l])) l = i;
+// Partial pivoting of column k of c (rows k..m-1): the first row of largest magnitude.
+Index pivotRow(const Real* c, Index k, Index m) {
+  Index l = k;
+  Real big = std::fabs(c[k]);  // |c[l]|, kept rather than reloaded
+  for (Index i = k + 1; i < m; i++) {
+    if (std::fabs(c[i]) > big) {
+      l = i;
+      big = std::fabs(c[i]);
+    }
+  }
+  return l;
+}
+
+void swapRows(Real** a, Index n, Index l, Index k) {
+  for (Index i = 0; i < n; i++) {
+    const Real temp = a[i][l];
+    a[i][l] = a[i][k];
+    a[i][k] = temp;
+  }
+}
+
+void scaleBelow(Real* c, Index k, Index m) {  // the multipliers: c[i] / pivot, as c[i] * (1 / pivot)
+  const Real mult = 1.0 / c[k];
+  for (Index i = k + 1; i < m; i++) c[i] *= mult;
+}
+
+// col_j[i] -= a_kj * col_k[i] for the rows i in [from, m) (columns j != k: disjoint).
+void eliminate(Real* __restrict col_j, const Real* __restrict col_k, Real a_kj, Index from,
+               Index m) {
+  for (Index i = from; i < m; i++) col_j[i] -= a_kj * col_k[i];
+}
+
+// Eliminations k and k + 1 in one pass: (col_j[i] - a_kj col_k[i]) - a_k1j col_k1[i].
+void eliminate2(Real* __restrict col_j, const Real* __restrict col_k, Real a_kj,
+                const Real* __restrict col_k1, Real a_k1j, Index from, Index m) {
+  for (Index i = from; i < m; i++) col_j[i] = (col_j[i] - a_kj * col_k[i]) - a_k1j * col_k1[i];
+}
+
+// SUNDlsMat_denseGETRF, two pivots at a time: pivot k, its elimination in column k + 1 only, pivot
+// k + 1, then both eliminations in each later column j in one pass over its rows. Every entry gets
+// the same subtractions in the same order as in the library's loop (elimination k, then k + 1),
+// row swaps commute with the pending elimination k (rows > k only, column k swapped alike), and a
+// zero pivot k + 1 completes elimination k first: the same matrix, pivots and return value.
+Index denseGETRF(Real** a, Index m, Index n, Index* p) {
+  Index k = 0;
+  for (; k + 1 < n; k += 2) {
+    Real* c0 = a[k];
+    Real* c1 = a[k + 1];
+    Index l = pivotRow(c0, k, m);
     p[k] = l;
-    if (col_k[l] == 0.0) return k + 1;
-    if (l != k) {
-      for (Index i = 0; i < n; i++) {
-        const Real temp = a[i][l];
-        a[i][l] = a[i][k];
-        a[i][k] = temp;
+    if (c0[l] == 0.0) return k + 1;
+    if (l != k) swapRows(a, n, l, k);
+    scaleBelow(c0, k, m);
+    const Real a_k1 = c1[k];
+    if (a_k1 != 0.0) eliminate(c1, c0, a_k1, k + 1, m);
+    l = pivotRow(c1, k + 1, m);
+    p[k + 1] = l;
+    if (c1[l] == 0.0) {  // elimination k of the later columns, then fail as the library does
+      for (Index j = k + 2; j < n; j++) {
+        const Real a_kj = a[j][k];
+        if (a_kj != 0.0) eliminate(a[j], c0, a_kj, k + 1, m);
+      }
+      return k + 2;
+    }
+    if (l != k + 1) swapRows(a, n, l, k + 1);
+    scaleBelow(c1, k + 1, m);
+    for (Index j = k + 2; j < n; j++) {
+      Real* cj = a[j];
+      const Real a_kj = cj[k];
+      if (a_kj != 0.0) cj[k + 1] -= a_kj * c0[k + 1];
+      const Real a_k1j = cj[k + 1];  // after elimination k, as the library reads it
+      if (a_kj != 0.0 && a_k1j != 0.0) {
+        eliminate2(cj, c0, a_kj, c1, a_k1j, k + 2, m);
+      } else if (a_kj != 0.0) {
+        eliminate(cj, c0, a_kj, k + 2, m);
+      } else if (a_k1j != 0.0) {
+        eliminate(cj, c1, a_k1j, k + 2, m);
       }
     }
-    const Real mult = 1.0 / col_k[k];
-    for (Index i = k + 1; i < m; i++) col_k[i] *= mult;
-    for (Index j = k + 1; j < n; j++) {
-      Real* __restrict col_j = a[j];  // columns j != k: disjoint
-      const Real* __restrict ck = col_k;
-      const Real a_kj = col_j[k];
-      if (a_kj != 0.0) {
-        for (Index i = k + 1; i < m; i++) col_j[i] -= a_kj * ck[i];
-      }
-    }
+  }
+  if (k < n) {  // the last column of an odd n: its pivot, nothing left to eliminate
+    Real* c0 = a[k];
+    const Index l = pivotRow(c0, k, m);
+    p[k] = l;
+    if (c0[l] == 0.0) return k + 1;
+    if (l != k) swapRows(a, n, l, k);
+    scaleBelow(c0, k, m);
   }
   return 0;
 }
 
+// Forward and back substitution four columns at a time: every b[i] receives the same
+// subtractions in the same column order as the library's one-column loops (and the same divisions),
+// only b[i] stays in a register across the four columns instead of going through memory.
 void denseGETRS(Real** a, Index n, const Index* p, Real* b) {  // SUNDlsMat_denseGETRS
   for (Index k = 0; k < n; k++) {
     const Index pk = p[k];
@@ -391,13 +456,48 @@ void denseGETRS(Real** a, Index n, const Index* p, Real* b) {  // SUNDlsMat_dens
     }
   }
   // b (the solution vector's data) is never a column of the matrix.
-  for (Index k = 0; k < n - 1; k++) {  // L y = b
+  Index k = 0;
+  for (; k + 4 < n; k += 4) {  // L y = b, columns k..k+3 (rows below k + 3 exist)
+    const Real* __restrict c0 = a[k];
+    const Real* __restrict c1 = a[k + 1];
+    const Real* __restrict c2 = a[k + 2];
+    const Real* __restrict c3 = a[k + 3];
+    Real* __restrict bb = b;
+    const Real b0 = bb[k];
+    const Real b1 = bb[k + 1] - c0[k + 1] * b0;
+    const Real b2 = (bb[k + 2] - c0[k + 2] * b0) - c1[k + 2] * b1;
+    const Real b3 = ((bb[k + 3] - c0[k + 3] * b0) - c1[k + 3] * b1) - c2[k + 3] * b2;
+    bb[k + 1] = b1;
+    bb[k + 2] = b2;
+    bb[k + 3] = b3;
+    for (Index i = k + 4; i < n; i++)
+      bb[i] = (((bb[i] - c0[i] * b0) - c1[i] * b1) - c2[i] * b2) - c3[i] * b3;
+  }
+  for (; k < n - 1; k++) {  // the remaining columns of L y = b
     const Real* __restrict col_k = a[k];
     Real* __restrict bb = b;
     const Real bk = bb[k];  // b[i], i > k, never aliases b[k]
     for (Index i = k + 1; i < n; i++) bb[i] -= col_k[i] * bk;
   }
-  for (Index k = n - 1; k > 0; k--) {  // U x = y
+  k = n - 1;
+  for (; k - 3 > 0; k -= 4) {  // U x = y, columns k..k-3 (all > 0)
+    const Real* __restrict c0 = a[k];
+    const Real* __restrict c1 = a[k - 1];
+    const Real* __restrict c2 = a[k - 2];
+    const Real* __restrict c3 = a[k - 3];
+    Real* __restrict bb = b;
+    const Real x0 = bb[k] / c0[k];
+    const Real x1 = (bb[k - 1] - c0[k - 1] * x0) / c1[k - 1];
+    const Real x2 = ((bb[k - 2] - c0[k - 2] * x0) - c1[k - 2] * x1) / c2[k - 2];
+    const Real x3 = (((bb[k - 3] - c0[k - 3] * x0) - c1[k - 3] * x1) - c2[k - 3] * x2) / c3[k - 3];
+    bb[k] = x0;
+    bb[k - 1] = x1;
+    bb[k - 2] = x2;
+    bb[k - 3] = x3;
+    for (Index i = 0; i < k - 3; i++)
+      bb[i] = (((bb[i] - c0[i] * x0) - c1[i] * x1) - c2[i] * x2) - c3[i] * x3;
+  }
+  for (; k > 0; k--) {  // the remaining columns of U x = y
     const Real* __restrict col_k = a[k];
     Real* __restrict bb = b;
     bb[k] /= col_k[k];

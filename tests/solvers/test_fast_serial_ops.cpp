@@ -210,7 +210,7 @@ using DenseOp = std::function<long(DenseSet&)>;
 
 void expectSameDense(const char* what, const DenseOp& op, bool singular = false) {
   Context c;
-  for (long n : {1L, 3L, 28L, 45L}) {
+  for (long n : {1L, 2L, 3L, 4L, 5L, 6L, 7L, 8L, 9L, 10L, 28L, 45L}) {
     for (unsigned seed = 1; seed <= 10; ++seed) {
       DenseSet p(false, n, seed, c.ctx, singular), f(true, n, seed, c.ctx, singular);
       ASSERT_EQ(op(p), op(f)) << what << " n=" << n << " seed=" << seed;
