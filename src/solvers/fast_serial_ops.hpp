@@ -13,15 +13,22 @@
 
 namespace lvsim {
 
+// The instruction set the copies run with. Both are compiled from one source with the same
+// floating-point operations in the same order; AVX2 (x86-64, when the CPU has it) holds 4 doubles
+// per vector instruction instead of SSE2's 2 in the element-wise loops, without FMA. `best` is AVX2
+// where available, else the baseline; asking for AVX2 where it is not available throws.
+enum class KernelIsa { best, baseline, avx2 };
+bool kernelIsaAvailable(KernelIsa isa);
+
 // A serial N_Vector (N_VNew_Serial / N_VMake_Serial): replaces its element-wise operations and
 // reductions. N_VClone copies the ops table, so every vector an integrator clones from `v` (call
 // this before CVodeInit / ARKStepCreate) uses them. The fused and vector-array ops stay disabled
 // (NULL, 6.4.1's default): SUNDIALS' fallbacks then call the replaced scale and linear sum.
-void useFastSerialOps(N_Vector v);
+void useFastSerialOps(N_Vector v, KernelIsa isa = KernelIsa::best);
 
 // A dense SUNMatrix (SUNDenseMatrix) and, if not null, the SUNLinSol_Dense solver built on it:
 // zero, copy, scale-add(-identity), matvec and clone (clones, e.g. CVODE's saved Jacobian, get the
 // same ops); the solver's LU setup and triangular solve (same partial pivoting and loop order).
-void useFastDenseOps(SUNMatrix A, SUNLinearSolver LS);
+void useFastDenseOps(SUNMatrix A, SUNLinearSolver LS, KernelIsa isa = KernelIsa::best);
 
 }  // namespace lvsim

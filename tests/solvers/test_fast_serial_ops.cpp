@@ -1,4 +1,4 @@
-// The -O2 copies of SUNDIALS' serial vector, dense matrix and dense LU kernels
+// The -O3 copies (baseline and AVX2) of SUNDIALS' serial vector, dense matrix and dense LU kernels
 // (solvers/fast_serial_ops.hpp) against the library's own (a freshly created plain serial vector,
 // dense matrix and SUNLinSol_Dense): bit for bit on random data, every special-case branch, and on
 // whole CVODE and ARKODE integrations.
@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -51,13 +52,24 @@ double draw(std::mt19937_64& rng) {
   }
 }
 
+// The library's ops (no value) or lvsim's copies compiled for one instruction set.
+using Ops = std::optional<KernelIsa>;
+const Ops kLibrary = std::nullopt;
+
+// Every instruction set of the copies that this CPU runs: each is compared with the library.
+std::vector<KernelIsa> testedIsas() {
+  std::vector<KernelIsa> isas{KernelIsa::baseline};
+  if (kernelIsaAvailable(KernelIsa::avx2)) isas.push_back(KernelIsa::avx2);
+  return isas;
+}
+
 // Five vectors of length n, either plain serial (the library's ops) or with the fast ops.
 struct VectorSet {
   std::vector<N_Vector> v;
-  VectorSet(bool fast, long n, unsigned seed, SUNContext ctx) {
+  VectorSet(Ops fast, long n, unsigned seed, SUNContext ctx) {
     std::mt19937_64 rng(seed);
     N_Vector tmpl = N_VNew_Serial(n, ctx);
-    if (fast) useFastSerialOps(tmpl);
+    if (fast) useFastSerialOps(tmpl, *fast);
     v.push_back(tmpl);
     for (int k = 1; k < 5; ++k) v.push_back(N_VClone(tmpl));  // the clones carry the ops
     for (N_Vector x : v)
@@ -71,12 +83,14 @@ struct VectorSet {
 using VectorOp = std::function<double(std::vector<N_Vector>&)>;
 
 // Runs `op` on a plain and on a fast set filled alike; the result and every vector must agree
-// bit for bit, for several lengths (the vectorised loops' remainders) and seeds.
+// bit for bit, for every instruction set, several lengths (the vectorised loops' remainders: 2
+// and 4 doubles per instruction) and seeds.
 void expectSame(const char* what, const VectorOp& op) {
   Context c;
-  for (long n : {1L, 2L, 7L, 28L, 101L}) {
+  for (KernelIsa isa : testedIsas()) {
+  for (long n : {1L, 2L, 3L, 5L, 7L, 28L, 101L}) {
     for (unsigned seed = 1; seed <= 20; ++seed) {
-      VectorSet plain(false, n, seed, c.ctx), fast(true, n, seed, c.ctx);
+      VectorSet plain(kLibrary, n, seed, c.ctx), fast(isa, n, seed, c.ctx);
       const double r0 = op(plain.v), r1 = op(fast.v);
       ASSERT_TRUE(sameBits(r0, r1)) << what << " n=" << n << " seed=" << seed << ": " << r0
                                     << " vs " << r1;
@@ -86,11 +100,12 @@ void expectSame(const char* what, const VectorOp& op) {
       }
     }
   }
+  }
 }
 
 TEST(FastSerialOps, ClonesCarryTheFastOpsAndPlainVectorsKeepTheLibrarys) {
   Context c;
-  VectorSet plain(false, 4, 1, c.ctx), fast(true, 4, 1, c.ctx);
+  VectorSet plain(kLibrary, 4, 1, c.ctx), fast(KernelIsa::best, 4, 1, c.ctx);
   EXPECT_NE(plain.v[0]->ops->nvlinearsum, fast.v[0]->ops->nvlinearsum);
   EXPECT_EQ(fast.v[4]->ops->nvlinearsum, fast.v[0]->ops->nvlinearsum);
   EXPECT_EQ(fast.v[4]->ops->nvwrmsnorm, fast.v[0]->ops->nvwrmsnorm);
@@ -177,7 +192,7 @@ struct DenseSet {
   SUNMatrix A, B;
   N_Vector x, y;
   SUNLinearSolver LS;
-  DenseSet(bool fast, long n, unsigned seed, SUNContext ctx, bool singular) {
+  DenseSet(Ops fast, long n, unsigned seed, SUNContext ctx, bool singular) {
     std::mt19937_64 rng(seed);
     A = SUNDenseMatrix(n, n, ctx);
     x = N_VNew_Serial(n, ctx);
@@ -186,9 +201,9 @@ struct DenseSet {
     auto* content = static_cast<SUNLinearSolverContent_Dense>(LS->content);
     std::fill(content->pivots, content->pivots + n, 0);  // malloc'd; compared after each op
     if (fast) {
-      useFastSerialOps(x);
-      useFastSerialOps(y);
-      useFastDenseOps(A, LS);
+      useFastSerialOps(x, *fast);
+      useFastSerialOps(y, *fast);
+      useFastDenseOps(A, LS, *fast);
     }
     B = SUNMatClone(A);  // as CVODE's saved Jacobian: a clone of A
     for (long k = 0; k < n * n; ++k) SM_DATA_D(A)[k] = draw(rng), SM_DATA_D(B)[k] = draw(rng);
@@ -210,9 +225,11 @@ using DenseOp = std::function<long(DenseSet&)>;
 
 void expectSameDense(const char* what, const DenseOp& op, bool singular = false) {
   Context c;
+  for (KernelIsa isa : testedIsas()) {
+  // n = 1..10: every remainder of the solve's four columns and the LU's two pivots at a time
   for (long n : {1L, 2L, 3L, 4L, 5L, 6L, 7L, 8L, 9L, 10L, 28L, 45L}) {
     for (unsigned seed = 1; seed <= 10; ++seed) {
-      DenseSet p(false, n, seed, c.ctx, singular), f(true, n, seed, c.ctx, singular);
+      DenseSet p(kLibrary, n, seed, c.ctx, singular), f(isa, n, seed, c.ctx, singular);
       ASSERT_EQ(op(p), op(f)) << what << " n=" << n << " seed=" << seed;
       ASSERT_TRUE(sameBits(SM_DATA_D(p.A), SM_DATA_D(f.A), n * n)) << what << " A n=" << n;
       ASSERT_TRUE(sameBits(SM_DATA_D(p.B), SM_DATA_D(f.B), n * n)) << what << " B n=" << n;
@@ -224,11 +241,31 @@ void expectSameDense(const char* what, const DenseOp& op, bool singular = false)
       ASSERT_EQ(SUNLinSolLastFlag(p.LS), SUNLinSolLastFlag(f.LS)) << what;
     }
   }
+  }
+}
+
+// The AVX2 copies are distinct functions, `best` takes them where the CPU has them; without AVX2
+// only the baseline copies are compared with the library (this test then says so, skipped).
+TEST(FastSerialOps, EachInstructionSetHasItsOwnCopies) {
+  Context c;
+  VectorSet base(KernelIsa::baseline, 4, 1, c.ctx), best(KernelIsa::best, 4, 1, c.ctx);
+  if (!kernelIsaAvailable(KernelIsa::avx2)) {
+    EXPECT_EQ(best.v[0]->ops->nvlinearsum, base.v[0]->ops->nvlinearsum);
+    EXPECT_THROW(VectorSet(KernelIsa::avx2, 4, 1, c.ctx), std::invalid_argument);
+    GTEST_SKIP() << "no AVX2 on this CPU: only the baseline copies are tested";
+  }
+  VectorSet wide(KernelIsa::avx2, 4, 1, c.ctx);
+  EXPECT_NE(wide.v[0]->ops->nvlinearsum, base.v[0]->ops->nvlinearsum);
+  EXPECT_EQ(best.v[0]->ops->nvlinearsum, wide.v[0]->ops->nvlinearsum);
+  DenseSet dbase(KernelIsa::baseline, 3, 1, c.ctx, false);
+  DenseSet dwide(KernelIsa::avx2, 3, 1, c.ctx, false);
+  EXPECT_NE(dwide.LS->ops->solve, dbase.LS->ops->solve);
+  EXPECT_NE(dwide.B->ops->copy, dbase.B->ops->copy);  // a clone keeps its original's copies
 }
 
 TEST(FastDenseOps, MatrixOperationsAndClones) {
   Context c;
-  DenseSet f(true, 3, 1, c.ctx, false), p(false, 3, 1, c.ctx, false);
+  DenseSet f(KernelIsa::best, 3, 1, c.ctx, false), p(kLibrary, 3, 1, c.ctx, false);
   EXPECT_EQ(f.B->ops->copy, f.A->ops->copy);  // the clone has the fast ops
   EXPECT_NE(p.A->ops->copy, f.A->ops->copy);
   expectSameDense("scaleaddi", [](DenseSet& d) { return long(SUNMatScaleAddI(-0.0421, d.A)); });
@@ -277,17 +314,17 @@ struct RunResult {
   long steps = 0, rhs = 0, setups = 0;
 };
 
-RunResult runCvode(bool fast, int lmm, bool analytic_jac) {
+RunResult runCvode(Ops fast, int lmm, bool analytic_jac) {
   Context c;
   N_Vector y = N_VNew_Serial(kN, c.ctx);
-  if (fast) useFastSerialOps(y);
+  if (fast) useFastSerialOps(y, *fast);
   for (long i = 0; i < kN; ++i) NV_Ith_S(y, i) = 0.1 * (i + 1);
   void* mem = CVodeCreate(lmm, c.ctx);
   CVodeInit(mem, chainRhs, 0.0, y);
   CVodeSStolerances(mem, 1e-8, 1e-10);
   SUNMatrix A = SUNDenseMatrix(kN, kN, c.ctx);
   SUNLinearSolver LS = SUNLinSol_Dense(y, A, c.ctx);
-  if (fast) useFastDenseOps(A, LS);
+  if (fast) useFastDenseOps(A, LS, *fast);
   CVodeSetLinearSolver(mem, LS, A);
   if (analytic_jac) CVodeSetJacFn(mem, chainJac);
   CVodeSetMaxNumSteps(mem, 100000);
@@ -305,16 +342,16 @@ RunResult runCvode(bool fast, int lmm, bool analytic_jac) {
   return r;
 }
 
-RunResult runArkodeMass(bool fast) {  // DIRK with a (constant) mass matrix: both dense solvers
+RunResult runArkodeMass(Ops fast) {  // DIRK with a (constant) mass matrix: both dense solvers
   Context c;
   N_Vector y = N_VNew_Serial(kN, c.ctx);
-  if (fast) useFastSerialOps(y);
+  if (fast) useFastSerialOps(y, *fast);
   for (long i = 0; i < kN; ++i) NV_Ith_S(y, i) = 0.1 * (i + 1);
   void* mem = ARKStepCreate(nullptr, chainRhs, 0.0, y, c.ctx);
   ARKStepSStolerances(mem, 1e-8, 1e-10);
   SUNMatrix A = SUNDenseMatrix(kN, kN, c.ctx), M = SUNDenseMatrix(kN, kN, c.ctx);
   SUNLinearSolver LS = SUNLinSol_Dense(y, A, c.ctx), LSM = SUNLinSol_Dense(y, M, c.ctx);
-  if (fast) useFastDenseOps(A, LS), useFastDenseOps(M, LSM);
+  if (fast) useFastDenseOps(A, LS, *fast), useFastDenseOps(M, LSM, *fast);
   ARKStepSetLinearSolver(mem, LS, A);
   ARKStepSetJacFn(mem, chainJac);
   ARKStepSetMassLinearSolver(mem, LSM, M, SUNFALSE);
@@ -353,13 +390,15 @@ void expectSameRun(const RunResult& p, const RunResult& f) {
 }
 
 TEST(FastSerialOps, CvodeBdfAndAdamsRunsAreBitForBitTheLibrarys) {
-  expectSameRun(runCvode(false, CV_BDF, true), runCvode(true, CV_BDF, true));
-  expectSameRun(runCvode(false, CV_BDF, false), runCvode(true, CV_BDF, false));  // DQ Jacobian
-  expectSameRun(runCvode(false, CV_ADAMS, true), runCvode(true, CV_ADAMS, true));
+  for (KernelIsa isa : testedIsas()) {
+    expectSameRun(runCvode(kLibrary, CV_BDF, true), runCvode(isa, CV_BDF, true));
+    expectSameRun(runCvode(kLibrary, CV_BDF, false), runCvode(isa, CV_BDF, false));  // DQ Jacobian
+    expectSameRun(runCvode(kLibrary, CV_ADAMS, true), runCvode(isa, CV_ADAMS, true));
+  }
 }
 
 TEST(FastSerialOps, ArkodeImplicitWithMassMatrixIsBitForBitTheLibrarys) {
-  expectSameRun(runArkodeMass(false), runArkodeMass(true));
+  for (KernelIsa isa : testedIsas()) expectSameRun(runArkodeMass(kLibrary), runArkodeMass(isa));
 }
 
 }  // namespace
