@@ -3,7 +3,7 @@
 
 Reads a callgrind.out file of bench_flight run under `valgrind --tool=callgrind --instr-atstart=no`
 (only simulate() is instrumented) and splits its instruction count (Ir, inclusive, via
-callgrind_annotate) into:
+the file's call records) into:
   model (RHS)       the integrator's right-hand-side callbacks (cvRhs, arkFe/arkFi, RKG's rhs)
   model (Jacobian)  the analytic Jacobian callbacks (cvJacDense, cvJacSparse)
   model (witness)   the root-function callbacks (cvRoots, arkRoots)
@@ -13,33 +13,54 @@ callgrind_annotate) into:
 and prints the solver's own work over the RHS + Jacobian work it calls.
 """
 import re
-import subprocess
 import sys
 
 PARTS = {
-    "rhs": [r":cvRhs \[", r":arkFe \[", r":arkFi \[", r"RkgRun::rhs\("],
-    "jacobian": [r":cvJacDense \[", r":cvJacSparse \["],
-    "witness": [r":cvRoots \[", r":arkRoots \["],
-    "step": [r":CVode \[", r":ARKStepEvolve \["],
+    "rhs": [r"^cvRhs$", r"^arkFe$", r"^arkFi$", r"RkgRun::rhs\("],
+    "jacobian": [r"^cvJacDense$", r"^cvJacSparse$"],
+    "witness": [r"^cvRoots$", r"^arkRoots$"],
+    "step": [r"^CVode$", r"^ARKStepEvolve$"],
     "recording": [r"RunRecorder::sample\("],
 }
 
 
 def inclusive(path):
-    out = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", path],
-                         check=True, capture_output=True, text=True).stdout
-    total, rows = None, []
-    for line in out.splitlines():
-        m = re.match(r"\s*([\d,]+)\s+\(?[\d.%\s)]*\s*(.*)$", line)
+    """The total and each function's inclusive count, read from the file's call records.
+
+    A function's inclusive count is the sum of the inclusive costs of its calls (the `calls=`
+    lines and the cost line after each), over every call site but its own (direct recursion).
+    Read from the file itself rather than from callgrind_annotate, whose per-file rows split a
+    function with inlined code into several rows, differently by the working directory.
+    """
+    names, total = {}, None
+    cost = {}
+    fn = cfn = None
+    pending = False
+
+    def name(field):  # "(id) name" defines a compressed name, "(id)" refers to it
+        m = re.match(r"\((\d+)\)(?: (.*))?$", field)
         if not m:
-            continue
-        ir = int(m.group(1).replace(",", ""))
-        name = m.group(2)
-        if "PROGRAM TOTALS" in line:
-            total = ir
-        else:
-            rows.append((ir, name))
-    return total, rows
+            return field
+        if m.group(2):
+            names[m.group(1)] = m.group(2)
+        return names[m.group(1)]
+
+    with open(path) as f:
+        for line in f:
+            if pending:  # the cost line of a call: position, inclusive cost
+                pending = False
+                parts = line.split()
+                if fn != cfn and len(parts) >= 2:
+                    cost[cfn] = cost.get(cfn, 0) + int(parts[1])
+            elif line.startswith("fn="):
+                fn = name(line[3:].strip())
+            elif line.startswith("cfn="):
+                cfn = name(line[4:].strip())
+            elif line.startswith("calls="):
+                pending = True
+            elif line.startswith("totals:"):
+                total = int(line.split()[1])
+    return total, [(ir, n) for n, ir in cost.items()]
 
 
 def main():
