@@ -6,7 +6,8 @@
 // loop"). The copies perform the same floating-point operations in the same order as
 // nvector_serial.c, sunmatrix_dense.c, sunlinsol_dense.c and sundials_dense.c of 6.4.1 (the project
 // builds with -ffp-contract=off and without fast-math), so the results are bit for bit those of the
-// library (tests/solvers/test_fast_serial_ops.cpp compares them on random data).
+// library (tests/solvers/test_fast_serial_ops.cpp compares them on random data and whole runs).
+// The source is solvers/fast_serial_ops.inc, compiled once per instruction set (KernelIsa).
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 #include <sundials/sundials_nvector.h>
@@ -28,7 +29,8 @@ void useFastSerialOps(N_Vector v, KernelIsa isa = KernelIsa::best);
 
 // A dense SUNMatrix (SUNDenseMatrix) and, if not null, the SUNLinSol_Dense solver built on it:
 // zero, copy, scale-add(-identity), matvec and clone (clones, e.g. CVODE's saved Jacobian, get the
-// same ops); the solver's LU setup and triangular solve (same partial pivoting and loop order).
+// same ops); the solver's LU setup and triangular solve (same partial pivoting; each entry gets the
+// library's operations in the library's order, several columns per pass).
 void useFastDenseOps(SUNMatrix A, SUNLinearSolver LS, KernelIsa isa = KernelIsa::best);
 
 }  // namespace lvsim

@@ -63,6 +63,8 @@ std::vector<KernelIsa> testedIsas() {
   return isas;
 }
 
+const char* isaName(KernelIsa isa) { return isa == KernelIsa::avx2 ? "AVX2 copy" : "baseline copy"; }
+
 // Five vectors of length n, either plain serial (the library's ops) or with the fast ops.
 struct VectorSet {
   std::vector<N_Vector> v;
@@ -88,18 +90,19 @@ using VectorOp = std::function<double(std::vector<N_Vector>&)>;
 void expectSame(const char* what, const VectorOp& op) {
   Context c;
   for (KernelIsa isa : testedIsas()) {
-  for (long n : {1L, 2L, 3L, 5L, 7L, 28L, 101L}) {
-    for (unsigned seed = 1; seed <= 20; ++seed) {
-      VectorSet plain(kLibrary, n, seed, c.ctx), fast(isa, n, seed, c.ctx);
-      const double r0 = op(plain.v), r1 = op(fast.v);
-      ASSERT_TRUE(sameBits(r0, r1)) << what << " n=" << n << " seed=" << seed << ": " << r0
-                                    << " vs " << r1;
-      for (size_t k = 0; k < plain.v.size(); ++k) {
-        ASSERT_TRUE(sameBits(NV_DATA_S(plain.v[k]), NV_DATA_S(fast.v[k]), n))
-            << what << " n=" << n << " seed=" << seed << " vector " << k;
+    SCOPED_TRACE(isaName(isa));
+    for (long n : {1L, 2L, 3L, 5L, 7L, 28L, 101L}) {
+      for (unsigned seed = 1; seed <= 20; ++seed) {
+        VectorSet plain(kLibrary, n, seed, c.ctx), fast(isa, n, seed, c.ctx);
+        const double r0 = op(plain.v), r1 = op(fast.v);
+        ASSERT_TRUE(sameBits(r0, r1)) << what << " n=" << n << " seed=" << seed << ": " << r0
+                                      << " vs " << r1;
+        for (size_t k = 0; k < plain.v.size(); ++k) {
+          ASSERT_TRUE(sameBits(NV_DATA_S(plain.v[k]), NV_DATA_S(fast.v[k]), n))
+              << what << " n=" << n << " seed=" << seed << " vector " << k;
+        }
       }
     }
-  }
   }
 }
 
@@ -226,21 +229,22 @@ using DenseOp = std::function<long(DenseSet&)>;
 void expectSameDense(const char* what, const DenseOp& op, bool singular = false) {
   Context c;
   for (KernelIsa isa : testedIsas()) {
-  // n = 1..10: every remainder of the solve's four columns and the LU's two pivots at a time
-  for (long n : {1L, 2L, 3L, 4L, 5L, 6L, 7L, 8L, 9L, 10L, 28L, 45L}) {
-    for (unsigned seed = 1; seed <= 10; ++seed) {
-      DenseSet p(kLibrary, n, seed, c.ctx, singular), f(isa, n, seed, c.ctx, singular);
-      ASSERT_EQ(op(p), op(f)) << what << " n=" << n << " seed=" << seed;
-      ASSERT_TRUE(sameBits(SM_DATA_D(p.A), SM_DATA_D(f.A), n * n)) << what << " A n=" << n;
-      ASSERT_TRUE(sameBits(SM_DATA_D(p.B), SM_DATA_D(f.B), n * n)) << what << " B n=" << n;
-      ASSERT_TRUE(sameBits(NV_DATA_S(p.x), NV_DATA_S(f.x), n)) << what << " x n=" << n;
-      ASSERT_TRUE(sameBits(NV_DATA_S(p.y), NV_DATA_S(f.y), n)) << what << " y n=" << n;
-      auto* pp = static_cast<SUNLinearSolverContent_Dense>(p.LS->content);
-      auto* pf = static_cast<SUNLinearSolverContent_Dense>(f.LS->content);
-      ASSERT_EQ(std::memcmp(pp->pivots, pf->pivots, n * sizeof(sunindextype)), 0) << what;
-      ASSERT_EQ(SUNLinSolLastFlag(p.LS), SUNLinSolLastFlag(f.LS)) << what;
+    SCOPED_TRACE(isaName(isa));
+    // n = 1..10: every remainder of the solve's four columns and the LU's two pivots at a time
+    for (long n : {1L, 2L, 3L, 4L, 5L, 6L, 7L, 8L, 9L, 10L, 28L, 45L}) {
+      for (unsigned seed = 1; seed <= 10; ++seed) {
+        DenseSet p(kLibrary, n, seed, c.ctx, singular), f(isa, n, seed, c.ctx, singular);
+        ASSERT_EQ(op(p), op(f)) << what << " n=" << n << " seed=" << seed;
+        ASSERT_TRUE(sameBits(SM_DATA_D(p.A), SM_DATA_D(f.A), n * n)) << what << " A n=" << n;
+        ASSERT_TRUE(sameBits(SM_DATA_D(p.B), SM_DATA_D(f.B), n * n)) << what << " B n=" << n;
+        ASSERT_TRUE(sameBits(NV_DATA_S(p.x), NV_DATA_S(f.x), n)) << what << " x n=" << n;
+        ASSERT_TRUE(sameBits(NV_DATA_S(p.y), NV_DATA_S(f.y), n)) << what << " y n=" << n;
+        auto* pp = static_cast<SUNLinearSolverContent_Dense>(p.LS->content);
+        auto* pf = static_cast<SUNLinearSolverContent_Dense>(f.LS->content);
+        ASSERT_EQ(std::memcmp(pp->pivots, pf->pivots, n * sizeof(sunindextype)), 0) << what;
+        ASSERT_EQ(SUNLinSolLastFlag(p.LS), SUNLinSolLastFlag(f.LS)) << what;
+      }
     }
-  }
   }
 }
 
@@ -391,6 +395,7 @@ void expectSameRun(const RunResult& p, const RunResult& f) {
 
 TEST(FastSerialOps, CvodeBdfAndAdamsRunsAreBitForBitTheLibrarys) {
   for (KernelIsa isa : testedIsas()) {
+    SCOPED_TRACE(isaName(isa));
     expectSameRun(runCvode(kLibrary, CV_BDF, true), runCvode(isa, CV_BDF, true));
     expectSameRun(runCvode(kLibrary, CV_BDF, false), runCvode(isa, CV_BDF, false));  // DQ Jacobian
     expectSameRun(runCvode(kLibrary, CV_ADAMS, true), runCvode(isa, CV_ADAMS, true));
@@ -398,7 +403,10 @@ TEST(FastSerialOps, CvodeBdfAndAdamsRunsAreBitForBitTheLibrarys) {
 }
 
 TEST(FastSerialOps, ArkodeImplicitWithMassMatrixIsBitForBitTheLibrarys) {
-  for (KernelIsa isa : testedIsas()) expectSameRun(runArkodeMass(kLibrary), runArkodeMass(isa));
+  for (KernelIsa isa : testedIsas()) {
+    SCOPED_TRACE(isaName(isa));
+    expectSameRun(runArkodeMass(kLibrary), runArkodeMass(isa));
+  }
 }
 
 }  // namespace
