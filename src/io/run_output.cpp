@@ -74,14 +74,6 @@ std::string statUnits(const std::string& key) {
   return suffix || seconds.count(key) ? "s" : "1";
 }
 
-// Column `j` of per-sample vectors.
-std::vector<double> column(const std::vector<Eigen::VectorXd>& rows, Eigen::Index j) {
-  std::vector<double> c;
-  c.reserve(rows.size());
-  for (const auto& r : rows) c.push_back(r(j));
-  return c;
-}
-
 template <class Int>
 std::vector<Int> indices(std::size_t n) {
   std::vector<Int> v(n);
@@ -103,10 +95,8 @@ void checkRecord(const std::string& path, const RunRecord& r) {
   if (n.state_units.size() != ns || n.output_units.size() != no) bad("names and units differ in number");
   if (r.y.size() != m || r.ydot.size() != m || r.outputs.size() != m || r.mode.size() != m || r.is_event.size() != m)
     bad("per-sample vectors differ in length");
-  for (std::size_t k = 0; k < m; ++k)
-    if (static_cast<std::size_t>(r.y[k].size()) != ns || static_cast<std::size_t>(r.ydot[k].size()) != ns ||
-        static_cast<std::size_t>(r.outputs[k].size()) != no)
-      bad("sample " + std::to_string(k) + " has vectors of the wrong size");
+  if (r.y.width() != ns || r.ydot.width() != ns || r.outputs.width() != no)
+    bad("samples of the wrong width (states or outputs)");
   for (const auto& e : r.events)
     if (static_cast<std::size_t>(e.y_before.size()) != ns || static_cast<std::size_t>(e.y_after.size()) != ns)
       bad("event at t = " + std::to_string(e.t) + " has y_before/y_after of the wrong size");
@@ -149,14 +139,12 @@ void writeTrajectory(H5Writer& w, const RunRecord& r) {
   const RunNames& n = r.names;
   w.writeScale(g, "time", r.t, "s", "flight time");
   for (std::size_t j = 0; j < n.output_names.size(); ++j)
-    w.writeSeries(g, n.output_names[j], "time", column(r.outputs, static_cast<Eigen::Index>(j)), n.output_units[j],
-                  longName(n.output_names[j]));
+    w.writeSeries(g, n.output_names[j], "time", r.outputs.column(j), n.output_units[j], longName(n.output_names[j]));
   for (std::size_t i = 0; i < n.state_names.size(); ++i) {
     const std::string& s = n.state_names[i];
-    const auto idx = static_cast<Eigen::Index>(i);
     if (std::find(n.output_names.begin(), n.output_names.end(), s) == n.output_names.end())
-      w.writeSeries(g, s, "time", column(r.y, idx), n.state_units[i], longName(s));
-    w.writeSeries(g, "ddt_" + s, "time", column(r.ydot, idx), perSecond(n.state_units[i]),
+      w.writeSeries(g, s, "time", r.y.column(i), n.state_units[i], longName(s));
+    w.writeSeries(g, "ddt_" + s, "time", r.ydot.column(i), perSecond(n.state_units[i]),
                   "time derivative of " + longName(s) + " (model right-hand side)");
   }
   std::vector<std::int32_t> mode(r.mode.begin(), r.mode.end());
@@ -164,7 +152,8 @@ void writeTrajectory(H5Writer& w, const RunRecord& r) {
   const auto gm = std::find(n.output_names.begin(), n.output_names.end(), "gimbal_mode");
   if (gm != n.output_names.end()) {
     std::vector<std::int8_t> flag;
-    for (double v : column(r.outputs, gm - n.output_names.begin())) flag.push_back(static_cast<std::int8_t>(v));
+    for (double v : r.outputs.column(static_cast<std::size_t>(gm - n.output_names.begin())))
+      flag.push_back(static_cast<std::int8_t>(v));
     w.writeSeries(g, "gimbal_flag", "time", flag, "1", "gimbal stop mode");
     w.setInt8ArrayAttr(g + "/gimbal_flag", "flag_values", {0, 1, -1});
     w.setStringAttr(g + "/gimbal_flag", "flag_meanings", "free stuck_pos stuck_neg");

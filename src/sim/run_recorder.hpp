@@ -4,6 +4,7 @@
 // of a run is made from its Solution the same way for all. io/run_output.hpp writes both to the
 // run file (docs/hdf5-schema.md, "Run-file schema").
 #include <Eigen/Dense>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -30,12 +31,34 @@ struct EigenSample {
   Eigen::VectorXcd lambda;
 };
 
+// Per-sample values of a fixed number of quantities, kept by quantity: column(j) is quantity j at
+// every sample, contiguous, the layout of the run file's series, so the writer hands a column to
+// HDF5 as it is and a sample costs no allocation of its own (the columns grow by doubling, or not
+// at all after reserve). row(k) gathers sample k.
+class SampleColumns {
+ public:
+  explicit SampleColumns(std::size_t width = 0) : cols_(width) {}
+  std::size_t width() const { return cols_.size(); }
+  std::size_t size() const { return size_; }  // samples
+  bool empty() const { return size_ == 0; }
+  const std::vector<double>& column(std::size_t j) const { return cols_.at(j); }
+  Eigen::VectorXd row(std::size_t k) const;
+  Eigen::VectorXd back() const { return row(size_ - 1); }
+  void reserve(std::size_t samples);
+  // Appends one sample; throws std::invalid_argument unless v.size() == width().
+  void push_back(const Eigen::Ref<const Eigen::VectorXd>& v);
+
+ private:
+  std::vector<std::vector<double>> cols_;
+  std::size_t size_ = 0;
+};
+
 // Everything a run file holds apart from statistics, status and provenance.
 struct RunRecord {
   RunNames names;
   // One entry per sample, in the order received (t non-decreasing).
   std::vector<double> t;
-  std::vector<Eigen::VectorXd> y, ydot, outputs;  // ydot: the model's rhs in the sample's mode
+  SampleColumns y, ydot, outputs;  // widths: states, states, outputs; ydot: the model's rhs in the sample's mode
   std::vector<int> mode;
   std::vector<std::int8_t> is_event;
   std::vector<StepInfo> steps;
@@ -58,16 +81,23 @@ class RunRecorder : public Observer {
   // units of different lengths, a missing eval, or eigen_dt > 0 without eigen (or eigen_dt < 0).
   RunRecorder(RunNames names, RunEvalFn eval, RunEigenFn eigen = {}, double eigen_dt = 0);
 
+  // Room for `samples` samples (simulate: the output grid's), so that the columns are not
+  // regrown and copied while the run records.
+  void reserve(std::size_t samples);
   // Throws std::invalid_argument if t decreases or y / the evaluated vectors have the wrong size.
   void sample(double t, const Eigen::VectorXd& y, int mode, bool is_event_sample) override;
   void step(const StepInfo& s) override { rec_.steps.push_back(s); }
   void event(const EventRecord& e) override { rec_.events.push_back(e); }
 
   const RunRecord& record() const { return rec_; }
+  // Hands the record over without copying it (a whole flight is ~14 MB); the recorder is left
+  // empty and must not record again.
+  RunRecord takeRecord() { return std::move(rec_); }
 
  private:
   RunRecord rec_;
   RunEvalFn eval_;
+  Eigen::VectorXd ydot_, out_;  // the evaluation's, reused at every sample
   RunEigenFn eigen_;
   double t_first_ = 0;
   double t_eig_next_ = 0;  // next eigenvalue time (valid once a sample was taken)

@@ -1,5 +1,8 @@
 #include "lvsim/sim/simulate.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace lvsim {
 
 std::string integratorName(const SimCase& c) {
@@ -46,6 +49,15 @@ struct DivergenceGuard : Observer {
   }
 };
 
+// The recorder's reservation: the output grid and a margin for event samples (they come in
+// pairs). Capped: a finer grid, or sampled steps, grow the columns as they come.
+std::size_t expectedSamples(const DriverOptions& d) {
+  constexpr double kMax = 1 << 18;
+  const double grid = d.dt_out > 0 ? std::floor((d.t_final - d.t0) / d.dt_out) + 2 : 2;
+  const double n = grid + grid / 64 + 16;
+  return static_cast<std::size_t>(std::isfinite(n) && n > 0 ? std::min(n, kMax) : kMax);
+}
+
 RunStatusInfo divergedStatus(const DivergenceError& e, const std::string& integrator) {
   RunStatusInfo st;
   st.ok = false;
@@ -66,10 +78,12 @@ RunOutcome simulate(Problem& p, const SimCase& c, Observer* also) {
 
 RunOutcome simulate(Problem& p, const SimCase& c, Integrator& integrator, Observer* also) {
   RunRecorder rec = makeRecorder(*p.model, c.eigen_dt);
+  const DriverOptions driver = driverOf(c, p);
+  rec.reserve(expectedSamples(driver));
   DivergenceGuard guard(rec, also, p.model->stateNames(), c.state_bound);
   RunOutcome out;
   try {
-    out.solution = integrator.solve(*p.model, p.y0, driverOf(c, p), &guard);
+    out.solution = integrator.solve(*p.model, p.y0, driver, &guard);
     out.status = statusOf(out.solution, integrator.name());
   } catch (const DivergenceError& e) {  // the statistics of the diverged segment are lost
     out.solution.status = RunStatus::failed;
@@ -77,7 +91,7 @@ RunOutcome simulate(Problem& p, const SimCase& c, Integrator& integrator, Observ
     out.solution.t_end = e.t();
     out.status = divergedStatus(e, integrator.name());
   }
-  out.record = rec.record();
+  out.record = rec.takeRecord();
   out.status.variant = c.variant == Variant::Resolved ? "resolved" : "1967-literal";
   out.status.impact_law = c.stop.impact == ImpactLaw::Seed ? "seed" : "momentum";
   out.status.stop_rule = c.solver == SolverKind::Rkg ? toString(c.rkg.rule) : "event";

@@ -215,7 +215,7 @@ StudyRunResult StudyRunner::operator()(const StudyMethod& m) const {
   const CompareResult cmp = compareRuns(path, ref_.file_a, opt);
   fs::remove(path);
   StateErrors e;
-  const Eigen::VectorXd& y_end = r.record.y.back();
+  const Eigen::VectorXd y_end = r.record.y.back();
   for (std::size_t i = 0; i < ref_.names.size(); ++i) {
     const VariableError& v = cmp.variables[i];
     e.max_abs.push_back(v.max_abs), e.rms.push_back(v.rms), e.peak.push_back(v.peak);

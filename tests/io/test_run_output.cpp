@@ -124,12 +124,6 @@ RunStatusInfo okStatus() {
 const std::map<std::string, std::string> kConfig = {{"solver.kind", "cvode"}, {"stop.beta_max", "0.09"}};
 const ProvenanceAttrs kProv = {{"title", "lvsim run-file test"}, {"lvsim_version", "0.0-test"}};
 
-std::vector<double> col(const std::vector<Eigen::VectorXd>& v, int j) {
-  std::vector<double> c;
-  for (const auto& x : v) c.push_back(x(j));
-  return c;
-}
-
 class RunFile : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -187,10 +181,11 @@ TEST_F(RunFile, RecorderEvaluatesInTheSampleMode) {
   EXPECT_EQ(model.mode(), 0);
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     model.setMode(r.mode[k]);
+    const Eigen::VectorXd y = r.y.row(k);
     Eigen::VectorXd yd(3);
-    model.rhs(r.t[k], r.y[k].data(), yd.data());
-    EXPECT_EQ(r.ydot[k], yd) << k;
-    EXPECT_EQ(r.outputs[k], model.outputs(r.t[k], r.y[k])) << k;
+    model.rhs(r.t[k], y.data(), yd.data());
+    EXPECT_EQ(r.ydot.row(k), yd) << k;
+    EXPECT_EQ(r.outputs.row(k), model.outputs(r.t[k], y)) << k;
   }
   model.setMode(0);
   EXPECT_EQ(r.steps.size(), 10u);
@@ -232,11 +227,11 @@ TEST_F(RunFile, WritesEveryGroupOfTheSchema) {
   const RunNames n = fakeNames();
   for (int j = 0; j < 6; ++j) {
     const std::string p = "trajectory/" + n.output_names[j];
-    EXPECT_EQ(r.readSeries(p), col(rr.outputs, j)) << p;
+    EXPECT_EQ(r.readSeries(p), rr.outputs.column(j)) << p;
     EXPECT_EQ(r.stringAttr(p, "units"), n.output_units[j]) << p;
     EXPECT_EQ(r.scaleName(p, 0), "time");
   }
-  EXPECT_EQ(r.readSeries("trajectory/F_a.x1"), col(rr.y, 2));
+  EXPECT_EQ(r.readSeries("trajectory/F_a.x1"), rr.y.column(2));
   EXPECT_EQ(r.stringAttr("trajectory/F_a.x1", "units"), "m/s");
   EXPECT_EQ(r.stringAttr("trajectory/F_a.x1", "long_name"), "F_a filter state x1");
   EXPECT_EQ(r.stringAttr("trajectory/beta", "long_name"), "engine gimbal angle");
@@ -244,12 +239,12 @@ TEST_F(RunFile, WritesEveryGroupOfTheSchema) {
   const char* ddt_units[] = {"rad/s", "rad/s^2", "m/s^2"};
   for (int i = 0; i < 3; ++i) {
     const std::string p = "trajectory/ddt_" + n.state_names[i];
-    EXPECT_EQ(r.readSeries(p), col(rr.ydot, i)) << p;
+    EXPECT_EQ(r.readSeries(p), rr.ydot.column(i)) << p;
     EXPECT_EQ(r.stringAttr(p, "units"), ddt_units[i]) << p;
   }
   // The event samples: before (free) ddt_beta = beta_dot, after (on the stop) 0.
   EXPECT_EQ(r.readSeries("trajectory/ddt_beta")[4], 0.0);
-  EXPECT_EQ(r.readSeries("trajectory/ddt_beta")[3], rr.y[3](1));
+  EXPECT_EQ(r.readSeries("trajectory/ddt_beta")[3], rr.y.column(1)[3]);
   EXPECT_EQ(r.readIntSeries("trajectory/mode"), (std::vector<std::int64_t>{0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
   EXPECT_EQ(r.readIntSeries("trajectory/gimbal_flag"), r.readIntSeries("trajectory/mode"));
   EXPECT_EQ(r.intArrayAttr("trajectory/gimbal_flag", "flag_values"), (std::vector<std::int64_t>{0, 1, -1}));
@@ -411,7 +406,11 @@ TEST_F(RunFile, InconsistentInputLeavesNoFile) {
   s.ok = false;  // no message
   EXPECT_THROW(writeRunH5(path, rec.record(), twoSegments(), s, kConfig, kProv), OutputError);
   bad = rec.record();
-  bad.outputs[2].resize(2);
+  bad.outputs = SampleColumns(2);  // outputs of the wrong width, as many as the samples
+  for (std::size_t k = 0; k < bad.t.size(); ++k) bad.outputs.push_back(Eigen::Vector2d(1, 2));
+  EXPECT_THROW(writeRunH5(path, bad, twoSegments(), okStatus(), kConfig, kProv), OutputError);
+  bad = rec.record();
+  bad.mode.pop_back();  // one mode fewer than samples
   EXPECT_THROW(writeRunH5(path, bad, twoSegments(), okStatus(), kConfig, kProv), OutputError);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), {}), 0);
 }
