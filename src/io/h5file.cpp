@@ -213,9 +213,14 @@ Hid createDataset(hid_t f, const std::string& file, const std::string& path, hid
 }
 
 template <class T>
-void writeAll(hid_t d, const std::string& file, const std::string& path, const std::vector<T>& data) {
-  if (!data.empty() && H5Dwrite(d, H5Type<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+void writeAll(hid_t d, const std::string& file, const std::string& path, const T* data, std::size_t n) {
+  if (n > 0 && H5Dwrite(d, H5Type<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     writeFail(file, path, "cannot write data");
+}
+
+template <class T>
+void writeAll(hid_t d, const std::string& file, const std::string& path, const std::vector<T>& data) {
+  writeAll(d, file, path, data.data(), data.size());
 }
 
 std::vector<hsize_t> extent(hid_t d) {
@@ -398,28 +403,32 @@ void H5Writer::attach(hid_t dataset_id, const std::string& dataset, const std::s
 
 template <class T>
 void H5Writer::writeSeriesImpl(const std::string& group, const std::string& name, const std::string& scale,
-                               const std::vector<T>& data, const std::string& units,
+                               const T* data, std::size_t n, const std::string& units,
                                const std::string& long_name) {
   const std::string g = absPath(group), p = join(g, name), sp = scalePath(g, scale);
   checkName(m_path, g, name);
   checkDescription(m_path, p, units, long_name);
   ensureGroup(g);
-  const hsize_t n = scaleLength(sp);
-  if (n != data.size())
-    throw OutputError(
-        m_path, p,
-        "has " + std::to_string(data.size()) + " values but scale " + sp + " has " + std::to_string(n));
-  Hid d = createDataset(file(), m_path, p, H5Type<T>::stored(), {data.size()}, 0);
-  writeAll(d.get(), m_path, p, data);
+  const hsize_t len = scaleLength(sp);
+  if (len != n)
+    throw OutputError(m_path, p, "has " + std::to_string(n) + " values but scale " + sp + " has " + std::to_string(len));
+  Hid d = createDataset(file(), m_path, p, H5Type<T>::stored(), {n}, 0);
+  writeAll(d.get(), m_path, p, data, n);
   describe(d.get(), m_path, p, units, long_name);
-  created(p, {data.size()}, false);
+  created(p, {n}, false);
   attach(d.get(), p, sp, 0);
 }
 
 void H5Writer::writeSeries(const std::string& group, const std::string& name, const std::string& scale,
                            const std::vector<double>& data, const std::string& units,
                            const std::string& long_name) {
-  writeSeriesImpl(group, name, scale, data, units, long_name);
+  writeSeriesImpl(group, name, scale, data.data(), data.size(), units, long_name);
+}
+
+void H5Writer::writeSeries(const std::string& group, const std::string& name, const std::string& scale,
+                           const double* data, std::size_t n, const std::string& units,
+                           const std::string& long_name) {
+  writeSeriesImpl(group, name, scale, data, n, units, long_name);
 }
 
 void H5Writer::write2D(const std::string& group, const std::string& name,
@@ -585,7 +594,7 @@ void H5Writer::setInt32ArrayAttr(const std::string& object, const std::string& n
   template void H5Writer::writeScaleImpl(const std::string&, const std::string&, const std::vector<T>&,   \
                                          const std::string&, const std::string&);                         \
   template void H5Writer::writeSeriesImpl(const std::string&, const std::string&, const std::string&,     \
-                                          const std::vector<T>&, const std::string&, const std::string&); \
+                                          const T*, std::size_t, const std::string&, const std::string&); \
   template void H5Writer::appendImpl(const std::string&, const std::string&, const std::vector<T>&);
 LVSIM_H5_INSTANTIATE(std::int8_t)
 LVSIM_H5_INSTANTIATE(std::int32_t)

@@ -69,8 +69,11 @@ class H5Writer {
   template <class Int, IfH5Int<Int> = 0>
   void writeSeries(const std::string& group, const std::string& name, const std::string& scale,
                    const std::vector<Int>& data, const std::string& units, const std::string& long_name) {
-    writeSeriesImpl(group, name, scale, data, units, long_name);
+    writeSeriesImpl(group, name, scale, data.data(), data.size(), units, long_name);
   }
+  // The same from n contiguous values (a column of a run record, without copying it out).
+  void writeSeries(const std::string& group, const std::string& name, const std::string& scale, const double* data,
+                   std::size_t n, const std::string& units, const std::string& long_name);
 
   // 2-D float64 dataset [scales[0], scales[1]]; data is row-major with rows x cols = the scales'
   // lengths.
@@ -120,8 +123,8 @@ class H5Writer {
   void writeScaleImpl(const std::string& group, const std::string& name, const std::vector<T>& values,
                       const std::string& units, const std::string& long_name);
   template <class T>
-  void writeSeriesImpl(const std::string& group, const std::string& name, const std::string& scale,
-                       const std::vector<T>& data, const std::string& units, const std::string& long_name);
+  void writeSeriesImpl(const std::string& group, const std::string& name, const std::string& scale, const T* data,
+                       std::size_t n, const std::string& units, const std::string& long_name);
   template <class T>
   void appendImpl(const std::string& group, const std::string& name, const std::vector<T>& data);
   template <class T>

@@ -74,6 +74,13 @@ std::string statUnits(const std::string& key) {
   return suffix || seconds.count(key) ? "s" : "1";
 }
 
+// Series `name` over `time` from column j of the record's per-sample values, as it is stored.
+void writeColumn(H5Writer& w, const std::string& g, const std::string& name, const SampleColumns& c, std::size_t j,
+                 const std::string& units, const std::string& long_name) {
+  const Eigen::Map<const Eigen::VectorXd> v = c.column(j);
+  w.writeSeries(g, name, "time", v.data(), static_cast<std::size_t>(v.size()), units, long_name);
+}
+
 template <class Int>
 std::vector<Int> indices(std::size_t n) {
   std::vector<Int> v(n);
@@ -139,12 +146,12 @@ void writeTrajectory(H5Writer& w, const RunRecord& r) {
   const RunNames& n = r.names;
   w.writeScale(g, "time", r.t, "s", "flight time");
   for (std::size_t j = 0; j < n.output_names.size(); ++j)
-    w.writeSeries(g, n.output_names[j], "time", r.outputs.column(j), n.output_units[j], longName(n.output_names[j]));
+    writeColumn(w, g, n.output_names[j], r.outputs, j, n.output_units[j], longName(n.output_names[j]));
   for (std::size_t i = 0; i < n.state_names.size(); ++i) {
     const std::string& s = n.state_names[i];
     if (std::find(n.output_names.begin(), n.output_names.end(), s) == n.output_names.end())
-      w.writeSeries(g, s, "time", r.y.column(i), n.state_units[i], longName(s));
-    w.writeSeries(g, "ddt_" + s, "time", r.ydot.column(i), perSecond(n.state_units[i]),
+      writeColumn(w, g, s, r.y, i, n.state_units[i], longName(s));
+    writeColumn(w, g, "ddt_" + s, r.ydot, i, perSecond(n.state_units[i]),
                   "time derivative of " + longName(s) + " (model right-hand side)");
   }
   std::vector<std::int32_t> mode(r.mode.begin(), r.mode.end());

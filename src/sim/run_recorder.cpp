@@ -1,26 +1,64 @@
 #include "lvsim/sim/run_recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace lvsim {
 
+SampleColumns::SampleColumns(const SampleColumns& o) : width_(o.width_) {
+  reserve(o.size_);
+  for (std::size_t j = 0; j < width_; ++j)
+    std::copy_n(o.data_.get() + j * o.capacity_, o.size_, data_.get() + j * capacity_);
+  size_ = o.size_;
+}
+
+SampleColumns& SampleColumns::operator=(const SampleColumns& o) {
+  if (this != &o) *this = SampleColumns(o);
+  return *this;
+}
+
+SampleColumns::SampleColumns(SampleColumns&& o) noexcept
+    : width_(o.width_), size_(std::exchange(o.size_, 0)), capacity_(std::exchange(o.capacity_, 0)),
+      data_(std::move(o.data_)) {}
+
+SampleColumns& SampleColumns::operator=(SampleColumns&& o) noexcept {
+  width_ = o.width_;
+  size_ = std::exchange(o.size_, 0);
+  capacity_ = std::exchange(o.capacity_, 0);
+  data_ = std::move(o.data_);
+  return *this;
+}
+
+Eigen::Map<const Eigen::VectorXd> SampleColumns::column(std::size_t j) const {
+  if (j >= width_) throw std::out_of_range("sample columns: column " + std::to_string(j) + " of " + std::to_string(width_));
+  return {data_.get() + j * capacity_, static_cast<Eigen::Index>(size_)};
+}
+
 Eigen::VectorXd SampleColumns::row(std::size_t k) const {
   if (k >= size_) throw std::out_of_range("sample columns: row " + std::to_string(k) + " of " + std::to_string(size_));
-  Eigen::VectorXd v(static_cast<Eigen::Index>(cols_.size()));
-  for (std::size_t j = 0; j < cols_.size(); ++j) v(static_cast<Eigen::Index>(j)) = cols_[j][k];
+  Eigen::VectorXd v(static_cast<Eigen::Index>(width_));
+  for (std::size_t j = 0; j < width_; ++j) v(static_cast<Eigen::Index>(j)) = data_[j * capacity_ + k];
   return v;
 }
 
 void SampleColumns::reserve(std::size_t samples) {
-  for (auto& c : cols_) c.reserve(samples);
+  if (samples <= capacity_) return;
+  std::unique_ptr<double[]> grown(new double[width_ * samples]);  // uninitialized: untouched room costs nothing
+  for (std::size_t j = 0; j < width_; ++j)
+    std::copy_n(data_.get() + j * capacity_, size_, grown.get() + j * samples);
+  data_ = std::move(grown);
+  capacity_ = samples;
 }
 
 void SampleColumns::push_back(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  if (static_cast<std::size_t>(v.size()) != cols_.size())
+  if (static_cast<std::size_t>(v.size()) != width_)
     throw std::invalid_argument("sample columns: a sample of " + std::to_string(v.size()) + " values, not " +
-                                std::to_string(cols_.size()));
-  for (std::size_t j = 0; j < cols_.size(); ++j) cols_[j].push_back(v(static_cast<Eigen::Index>(j)));
+                                std::to_string(width_));
+  if (size_ == capacity_) reserve(std::max<std::size_t>(2 * capacity_, 16));
+  double* const to = data_.get() + size_;
+  for (std::size_t j = 0; j < width_; ++j) to[j * capacity_] = v(static_cast<Eigen::Index>(j));
   ++size_;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,15 +34,24 @@ struct EigenSample {
 
 // Per-sample values of a fixed number of quantities, kept by quantity: column(j) is quantity j at
 // every sample, contiguous, the layout of the run file's series, so the writer hands a column to
-// HDF5 as it is and a sample costs no allocation of its own (the columns grow by doubling, or not
-// at all after reserve). row(k) gathers sample k.
+// HDF5 as it is. All columns live in one block (column j from j * capacity), so a sample is stored
+// by one loop of stores; the block doubles when full (or not at all after reserve) and is left
+// uninitialized, so that reserved room costs no memory until samples are written to it. row(k)
+// gathers sample k. A moved-from SampleColumns is empty (its width kept).
 class SampleColumns {
  public:
-  explicit SampleColumns(std::size_t width = 0) : cols_(width) {}
-  std::size_t width() const { return cols_.size(); }
+  explicit SampleColumns(std::size_t width = 0) : width_(width) {}
+  SampleColumns(const SampleColumns& o);
+  SampleColumns& operator=(const SampleColumns& o);
+  SampleColumns(SampleColumns&& o) noexcept;
+  SampleColumns& operator=(SampleColumns&& o) noexcept;
+  ~SampleColumns() = default;
+
+  std::size_t width() const { return width_; }
   std::size_t size() const { return size_; }  // samples
   bool empty() const { return size_ == 0; }
-  const std::vector<double>& column(std::size_t j) const { return cols_.at(j); }
+  // Quantity j (< width(), else std::out_of_range) at the size() samples.
+  Eigen::Map<const Eigen::VectorXd> column(std::size_t j) const;
   Eigen::VectorXd row(std::size_t k) const;
   Eigen::VectorXd back() const { return row(size_ - 1); }
   void reserve(std::size_t samples);
@@ -49,8 +59,8 @@ class SampleColumns {
   void push_back(const Eigen::Ref<const Eigen::VectorXd>& v);
 
  private:
-  std::vector<std::vector<double>> cols_;
-  std::size_t size_ = 0;
+  std::size_t width_ = 0, size_ = 0, capacity_ = 0;
+  std::unique_ptr<double[]> data_;  // width_ x capacity_, column-major; the first size_ of each column are set
 };
 
 // Everything a run file holds apart from statistics, status and provenance.

@@ -124,6 +124,8 @@ RunStatusInfo okStatus() {
 const std::map<std::string, std::string> kConfig = {{"solver.kind", "cvode"}, {"stop.beta_max", "0.09"}};
 const ProvenanceAttrs kProv = {{"title", "lvsim run-file test"}, {"lvsim_version", "0.0-test"}};
 
+std::vector<double> values(const Eigen::Map<const Eigen::VectorXd>& c) { return {c.data(), c.data() + c.size()}; }
+
 class RunFile : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -227,11 +229,11 @@ TEST_F(RunFile, WritesEveryGroupOfTheSchema) {
   const RunNames n = fakeNames();
   for (int j = 0; j < 6; ++j) {
     const std::string p = "trajectory/" + n.output_names[j];
-    EXPECT_EQ(r.readSeries(p), rr.outputs.column(j)) << p;
+    EXPECT_EQ(r.readSeries(p), values(rr.outputs.column(j))) << p;
     EXPECT_EQ(r.stringAttr(p, "units"), n.output_units[j]) << p;
     EXPECT_EQ(r.scaleName(p, 0), "time");
   }
-  EXPECT_EQ(r.readSeries("trajectory/F_a.x1"), rr.y.column(2));
+  EXPECT_EQ(r.readSeries("trajectory/F_a.x1"), values(rr.y.column(2)));
   EXPECT_EQ(r.stringAttr("trajectory/F_a.x1", "units"), "m/s");
   EXPECT_EQ(r.stringAttr("trajectory/F_a.x1", "long_name"), "F_a filter state x1");
   EXPECT_EQ(r.stringAttr("trajectory/beta", "long_name"), "engine gimbal angle");
@@ -239,12 +241,12 @@ TEST_F(RunFile, WritesEveryGroupOfTheSchema) {
   const char* ddt_units[] = {"rad/s", "rad/s^2", "m/s^2"};
   for (int i = 0; i < 3; ++i) {
     const std::string p = "trajectory/ddt_" + n.state_names[i];
-    EXPECT_EQ(r.readSeries(p), rr.ydot.column(i)) << p;
+    EXPECT_EQ(r.readSeries(p), values(rr.ydot.column(i))) << p;
     EXPECT_EQ(r.stringAttr(p, "units"), ddt_units[i]) << p;
   }
   // The event samples: before (free) ddt_beta = beta_dot, after (on the stop) 0.
   EXPECT_EQ(r.readSeries("trajectory/ddt_beta")[4], 0.0);
-  EXPECT_EQ(r.readSeries("trajectory/ddt_beta")[3], rr.y.column(1)[3]);
+  EXPECT_EQ(r.readSeries("trajectory/ddt_beta")[3], values(rr.y.column(1))[3]);
   EXPECT_EQ(r.readIntSeries("trajectory/mode"), (std::vector<std::int64_t>{0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
   EXPECT_EQ(r.readIntSeries("trajectory/gimbal_flag"), r.readIntSeries("trajectory/mode"));
   EXPECT_EQ(r.intArrayAttr("trajectory/gimbal_flag", "flag_values"), (std::vector<std::int64_t>{0, 1, -1}));

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "lvsim/sim/run_recorder.hpp"
 
 using namespace lvsim;
 
 namespace {
+
+std::vector<double> values(const Eigen::Map<const Eigen::VectorXd>& c) { return {c.data(), c.data() + c.size()}; }
 
 TEST(SampleColumns, KeepsEachQuantityContiguousAndGathersRows) {
   SampleColumns c(3);
@@ -21,11 +25,33 @@ TEST(SampleColumns, KeepsEachQuantityContiguousAndGathersRows) {
   const Eigen::VectorXd block = (Eigen::VectorXd(6) << 0, 7, 8, 9, 0, 0).finished();
   c.push_back(block.segment(1, 3));  // a segment of a longer vector is a sample too
   ASSERT_EQ(c.size(), 3u);
-  EXPECT_EQ(c.column(0), (std::vector<double>{1, 4, 7}));
-  EXPECT_EQ(c.column(1), (std::vector<double>{2, 5, 8}));
-  EXPECT_EQ(c.column(2), (std::vector<double>{3, 6, 9}));
+  EXPECT_EQ(values(c.column(0)), (std::vector<double>{1, 4, 7}));
+  EXPECT_EQ(values(c.column(1)), (std::vector<double>{2, 5, 8}));
+  EXPECT_EQ(values(c.column(2)), (std::vector<double>{3, 6, 9}));
   EXPECT_EQ(c.row(1), Eigen::Vector3d(4, 5, 6));
   EXPECT_EQ(c.back(), Eigen::Vector3d(7, 8, 9));
+}
+
+// Growing past the reserved room (and past the first block) moves every column intact; a copy holds
+// the same samples, and the moved-from columns are empty.
+TEST(SampleColumns, KeepsItsSamplesThroughGrowthCopyAndMove) {
+  SampleColumns c(2);
+  c.reserve(3);
+  for (int k = 0; k < 100; ++k) c.push_back(Eigen::Vector2d(k, -0.5 * k));
+  ASSERT_EQ(c.size(), 100u);
+  for (std::size_t k = 0; k < 100; ++k) EXPECT_EQ(c.row(k), Eigen::Vector2d(k, -0.5 * k)) << k;
+  const SampleColumns copy = c;
+  EXPECT_EQ(values(copy.column(1)), values(c.column(1)));
+  SampleColumns assigned(5);
+  assigned = copy;
+  EXPECT_EQ(assigned.width(), 2u);
+  EXPECT_EQ(values(assigned.column(0)), values(c.column(0)));
+  SampleColumns moved = std::move(c);
+  EXPECT_EQ(moved.size(), 100u);
+  EXPECT_EQ(moved.back(), Eigen::Vector2d(99, -49.5));
+  EXPECT_TRUE(c.empty());  // NOLINT(bugprone-use-after-move): the moved-from state is specified
+  moved.push_back(Eigen::Vector2d(1, 1));  // grows again after the move
+  EXPECT_EQ(moved.row(100), Eigen::Vector2d(1, 1));
 }
 
 TEST(SampleColumns, RefusesSamplesOfAnotherWidthAndRowsPastTheEnd) {
@@ -33,7 +59,7 @@ TEST(SampleColumns, RefusesSamplesOfAnotherWidthAndRowsPastTheEnd) {
   c.push_back(Eigen::Vector2d(1, 2));
   EXPECT_THROW(c.push_back(Eigen::Vector3d(1, 2, 3)), std::invalid_argument);
   EXPECT_EQ(c.size(), 1u);  // the refused sample left nothing behind
-  EXPECT_EQ(c.column(1), (std::vector<double>{2}));
+  EXPECT_EQ(values(c.column(1)), (std::vector<double>{2}));
   EXPECT_THROW(c.row(1), std::out_of_range);
   EXPECT_THROW(c.column(2), std::out_of_range);
   SampleColumns none(0);  // no quantities: the samples are still counted
@@ -60,11 +86,11 @@ TEST(RunRecorder, HandsItsRecordOverAsRecorded) {
   ASSERT_EQ(r.y.size(), 5u);
   ASSERT_EQ(r.outputs.width(), 3u);
   for (std::size_t j = 0; j < 2; ++j) {
-    EXPECT_EQ(r.y.column(j), copy.y.column(j));
-    EXPECT_EQ(r.ydot.column(j), copy.ydot.column(j));
+    EXPECT_EQ(values(r.y.column(j)), values(copy.y.column(j)));
+    EXPECT_EQ(values(r.ydot.column(j)), values(copy.ydot.column(j)));
   }
-  EXPECT_EQ(r.ydot.column(1), (std::vector<double>{0, -1, -2, -3, -4}));
-  EXPECT_EQ(r.outputs.column(2), (std::vector<double>{0, 3, 6, 9, 12}));
+  EXPECT_EQ(values(r.ydot.column(1)), (std::vector<double>{0, -1, -2, -3, -4}));
+  EXPECT_EQ(values(r.outputs.column(2)), (std::vector<double>{0, 3, 6, 9, 12}));
   EXPECT_EQ(r.mode, (std::vector<int>{0, 1, 0, 1, 0}));
   EXPECT_EQ(r.is_event, (std::vector<std::int8_t>{0, 0, 1, 0, 0}));
   EXPECT_EQ(r.names.output_names, twoStates().output_names);
