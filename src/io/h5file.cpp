@@ -336,6 +336,7 @@ std::int64_t H5Writer::file() const {
 void H5Writer::commit() {
   const hid_t f = file();
   checkAttachedLengths();
+  writeReferenceLists();
   closeScales();
   // The id is given up whether or not the close succeeds: a failed H5Fclose (full disk while
   // flushing) must not be repeated by the destructor, which only removes the temporary file.
@@ -365,8 +366,8 @@ std::uint64_t H5Writer::scaleLength(const std::string& scale) const {
 }
 
 void H5Writer::closeScales() {
-  for (const auto& s : m_scale_ids) H5Dclose(s.second);
-  m_scale_ids.clear();
+  for (const auto& s : m_scales) H5Dclose(s.second.id);
+  m_scales.clear();
 }
 
 template <class T>
@@ -389,16 +390,62 @@ void H5Writer::writeScale(const std::string& group, const std::string& name,
   writeScaleImpl(group, name, values, units, long_name);
 }
 
-void H5Writer::attach(hid_t dataset_id, const std::string& dataset, const std::string& scale, unsigned dim) {
-  auto s = m_scale_ids.find(scale);
-  if (s == m_scale_ids.end()) {
-    const hid_t id = H5Dopen2(file(), scale.c_str(), H5P_DEFAULT);
-    if (id < 0) writeFail(m_path, dataset, "cannot attach scale " + scale + " to axis " + std::to_string(dim));
-    s = m_scale_ids.emplace(scale, id).first;
+// The dimension-scale attributes in the layout of HDF5 1.10's H5DSattach_scale (hl/src/H5DS.c),
+// each written once: DIMENSION_LIST on the dataset here (per axis a variable-length list of object
+// references to its scales), REFERENCE_LIST on each scale at commit (per attached axis the
+// dataset's object reference and the axis, in attach order). H5DSattach_scale rewrites the scale's
+// whole REFERENCE_LIST and opens every dataset already in it at each attach, which is quadratic
+// in the series of one scale (/trajectory/time has ~80).
+void H5Writer::attach(hid_t dataset_id, const std::string& dataset, const std::vector<std::string>& scales) {
+  const auto fail = [&](std::size_t dim) {
+    writeFail(m_path, dataset, "cannot attach scale " + scales[dim] + " to axis " + std::to_string(dim));
+  };
+  std::vector<hobj_ref_t> to_scale(scales.size());
+  for (std::size_t dim = 0; dim < scales.size(); ++dim) {
+    auto s = m_scales.find(scales[dim]);
+    if (s == m_scales.end()) {
+      OpenScale open{H5Dopen2(file(), scales[dim].c_str(), H5P_DEFAULT), 0};
+      if (open.id < 0) fail(dim);
+      s = m_scales.emplace(scales[dim], open).first;  // closed by closeScales() from here on
+      hobj_ref_t ref = 0;
+      if (H5Rcreate(&ref, open.id, ".", H5R_OBJECT, -1) < 0) fail(dim);
+      s->second.ref = ref;
+    }
+    to_scale[dim] = s->second.ref;
   }
-  if (H5DSattach_scale(dataset_id, s->second, dim) < 0)
-    writeFail(m_path, dataset, "cannot attach scale " + scale + " to axis " + std::to_string(dim));
-  m_attachments.push_back({dataset, scale, dim});
+  hobj_ref_t self = 0;
+  if (H5Rcreate(&self, dataset_id, ".", H5R_OBJECT, -1) < 0) fail(0);
+  std::vector<hvl_t> lists(scales.size());
+  for (std::size_t dim = 0; dim < scales.size(); ++dim) lists[dim] = {1, &to_scale[dim]};
+  const hsize_t rank = scales.size();
+  Hid type(H5Tvlen_create(H5T_STD_REF_OBJ), H5Tclose);
+  Hid space(H5Screate_simple(1, &rank, nullptr), H5Sclose);
+  if (!type.ok() || !space.ok()) fail(0);
+  Hid a(H5Acreate2(dataset_id, "DIMENSION_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.ok() || H5Awrite(a.get(), type.get(), lists.data()) < 0) fail(0);
+  for (std::size_t dim = 0; dim < scales.size(); ++dim)
+    m_attachments.push_back({dataset, scales[dim], static_cast<unsigned>(dim), self});
+}
+
+void H5Writer::writeReferenceLists() {
+  struct Entry {  // H5DS's ds_list_t
+    hobj_ref_t dataset;
+    int dimension;
+  };
+  std::map<std::string, std::vector<Entry>> lists;
+  for (const auto& a : m_attachments) lists[a.scale].push_back({a.dataset_ref, static_cast<int>(a.dim)});
+  Hid type(H5Tcreate(H5T_COMPOUND, sizeof(Entry)), H5Tclose);
+  if (!type.ok() || H5Tinsert(type.get(), "dataset", HOFFSET(Entry, dataset), H5T_STD_REF_OBJ) < 0 ||
+      H5Tinsert(type.get(), "dimension", HOFFSET(Entry, dimension), H5T_NATIVE_INT) < 0)
+    writeFail(m_path, "", "cannot make the REFERENCE_LIST type");
+  for (const auto& [scale, entries] : lists) {
+    const hsize_t n = entries.size();
+    Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+    Hid a(H5Acreate2(m_scales.at(scale).id, "REFERENCE_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose);
+    if (!space.ok() || !a.ok() || H5Awrite(a.get(), type.get(), entries.data()) < 0)
+      writeFail(m_path, scale, "cannot write the scale's REFERENCE_LIST");
+  }
 }
 
 template <class T>
@@ -416,7 +463,7 @@ void H5Writer::writeSeriesImpl(const std::string& group, const std::string& name
   writeAll(d.get(), m_path, p, data, n);
   describe(d.get(), m_path, p, units, long_name);
   created(p, {n}, false);
-  attach(d.get(), p, sp, 0);
+  attach(d.get(), p, {sp});
 }
 
 void H5Writer::writeSeries(const std::string& group, const std::string& name, const std::string& scale,
@@ -448,8 +495,7 @@ void H5Writer::write2D(const std::string& group, const std::string& name,
   writeAll(d.get(), m_path, p, data);
   describe(d.get(), m_path, p, units, long_name);
   created(p, {rows, cols}, false);
-  attach(d.get(), p, rowScale, 0);
-  attach(d.get(), p, colScale, 1);
+  attach(d.get(), p, {rowScale, colScale});
 }
 
 void H5Writer::createAppendableScale(const std::string& group, const std::string& name, H5Numeric type,
@@ -478,7 +524,7 @@ void H5Writer::createAppendableSeries(const std::string& group, const std::strin
   Hid d = createDataset(file(), m_path, p, storedType(type), {0}, chunk);
   describe(d.get(), m_path, p, units, long_name);
   created(p, {0}, false);
-  attach(d.get(), p, sp, 0);
+  attach(d.get(), p, {sp});
 }
 
 template <class T>

@@ -117,6 +117,11 @@ class H5Writer {
   struct Attachment {
     std::string dataset, scale;
     unsigned dim;
+    std::uint64_t dataset_ref;  // HDF5 object reference to the dataset (its REFERENCE_LIST entry)
+  };
+  struct OpenScale {
+    std::int64_t id;
+    std::uint64_t ref;  // object reference to the scale (DIMENSION_LIST entries)
   };
   std::int64_t file() const;  // the open file id; throws once committed
   template <class T>
@@ -138,7 +143,8 @@ class H5Writer {
   void ensureGroup(const std::string& group);
   void created(const std::string& dataset, std::vector<std::uint64_t> dims, bool scale);
   std::uint64_t scaleLength(const std::string& scale) const;
-  void attach(std::int64_t dataset_id, const std::string& dataset, const std::string& scale, unsigned dim);
+  void attach(std::int64_t dataset_id, const std::string& dataset, const std::vector<std::string>& scales);
+  void writeReferenceLists();
   void closeScales();
   void checkAttachedLengths() const;
 
@@ -148,7 +154,7 @@ class H5Writer {
   std::vector<Attachment> m_attachments;
   std::set<std::string> m_groups;
   std::map<std::string, Created> m_created;
-  std::map<std::string, std::int64_t> m_scale_ids;  // scales kept open for attach(); closed before the file
+  std::map<std::string, OpenScale> m_scales;  // scales kept open for attach() and commit; closed before the file
 };
 
 // Provenance of an output file: root attributes, except the texts of the input files

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <hdf5_hl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include "lvsim/io/errors.hpp"
 #include "lvsim/io/h5file.hpp"
@@ -134,6 +136,68 @@ TEST_F(H5File, RoundTripIsBitwise) {
   EXPECT_FALSE(r.hasAttr("trajectory/time", "missing"));
   EXPECT_TRUE(r.exists("/config/solver"));
   EXPECT_FALSE(r.exists("/config/nothing/deeper"));
+}
+
+// The writer makes DIMENSION_LIST and REFERENCE_LIST itself (once per dataset and scale, not one
+// H5DSattach_scale per axis): HDF5's dimension-scale API must read them as its own, and their
+// types must be those H5DSattach_scale gives them (compared with a file it wrote).
+TEST_F(H5File, ScalesAreAttachedAsHdf5WouldAttachThem) {
+  const std::string path = file("scales.h5"), ref_path = file("h5ds.h5");
+  {
+    H5Writer w(path);
+    w.writeScale("g", "time", {0.0, 1.0, 2.0}, "s", "time");
+    for (const char* name : {"a", "b", "c"}) w.writeSeries("g", name, "time", {1.0, 2.0, 3.0}, "1", name);
+    w.writeScale("g", "k", std::vector<std::int64_t>{0, 1}, "1", "index");
+    w.write2D("g", "m", {"time", "k"}, std::vector<double>(6, 0.5), "1", "matrix");
+    w.createAppendableSeries("g", "grown", "k", H5Numeric::Float64, "1", "appended");
+    w.appendSeries("g", "grown", {4.0, 5.0});
+    w.commit();
+  }
+  {  // the same shapes attached by HDF5 itself
+    const hid_t f = H5Fcreate(ref_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t n = 3, dims[2] = {3, 2};
+    const hid_t s1 = H5Screate_simple(1, &n, nullptr), s2 = H5Screate_simple(2, dims, nullptr);
+    const hid_t scale = H5Dcreate2(f, "time", H5T_IEEE_F64LE, s1, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t data = H5Dcreate2(f, "m", H5T_IEEE_F64LE, s2, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5DSset_scale(scale, "time");
+    H5DSattach_scale(data, scale, 0);
+    H5Dclose(data), H5Dclose(scale), H5Sclose(s1), H5Sclose(s2), H5Fclose(f);
+  }
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t ref = H5Fopen(ref_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  ASSERT_GE(ref, 0);
+  const hid_t time = H5Dopen2(f, "g/time", H5P_DEFAULT), k = H5Dopen2(f, "g/k", H5P_DEFAULT);
+  for (const char* name : {"g/a", "g/b", "g/c", "g/m"}) {
+    const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    EXPECT_EQ(H5DSis_attached(d, time, 0), 1) << name;
+    EXPECT_EQ(H5DSget_num_scales(d, 0), 1) << name;
+    H5Dclose(d);
+  }
+  const hid_t m = H5Dopen2(f, "g/m", H5P_DEFAULT), grown = H5Dopen2(f, "g/grown", H5P_DEFAULT);
+  EXPECT_EQ(H5DSis_attached(m, k, 1), 1);
+  EXPECT_EQ(H5DSis_attached(m, time, 1), 0);
+  EXPECT_EQ(H5DSis_attached(grown, k, 0), 1);
+  const auto entries = [](hid_t obj, const char* attr) {
+    const hid_t a = H5Aopen(obj, attr, H5P_DEFAULT), sp = H5Aget_space(a);
+    const hssize_t n = H5Sget_simple_extent_npoints(sp);
+    H5Sclose(sp), H5Aclose(a);
+    return n;
+  };
+  EXPECT_EQ(entries(time, "REFERENCE_LIST"), 4);  // a, b, c, m axis 0
+  EXPECT_EQ(entries(k, "REFERENCE_LIST"), 2);     // m axis 1, grown
+  EXPECT_EQ(entries(m, "DIMENSION_LIST"), 2);
+  const hid_t ref_time = H5Dopen2(ref, "time", H5P_DEFAULT), ref_m = H5Dopen2(ref, "m", H5P_DEFAULT);
+  for (const auto& [ours, theirs, attr] : {std::make_tuple(time, ref_time, "REFERENCE_LIST"),
+                                           std::make_tuple(m, ref_m, "DIMENSION_LIST")}) {
+    const hid_t a = H5Aopen(ours, attr, H5P_DEFAULT), b = H5Aopen(theirs, attr, H5P_DEFAULT);
+    const hid_t ta = H5Aget_type(a), tb = H5Aget_type(b);
+    EXPECT_GT(H5Tequal(ta, tb), 0) << attr;
+    EXPECT_EQ(H5Tget_size(ta), H5Tget_size(tb)) << attr;
+    H5Tclose(ta), H5Tclose(tb), H5Aclose(a), H5Aclose(b);
+  }
+  for (hid_t d : {time, k, m, grown, ref_time, ref_m}) H5Dclose(d);
+  H5Fclose(f), H5Fclose(ref);
 }
 
 TEST_F(H5File, EmptyScalesRoundTrip) {
