@@ -566,6 +566,10 @@ void H5Writer::checkAttachedLengths() const {
   }
 }
 
+namespace {
+constexpr std::size_t kTextConversionBuffer = 4096;  // bytes; one element needs sizeof(char*)
+}  // namespace
+
 void H5Writer::writeText(const std::string& group, const std::string& name, const std::string& text,
                          const std::string& long_name) {
   const std::string g = absPath(group), path = (g == "/" ? "" : g) + "/" + name;
@@ -576,8 +580,13 @@ void H5Writer::writeText(const std::string& group, const std::string& name, cons
   Hid space(H5Screate(H5S_SCALAR), H5Sclose);
   Hid d(H5Dcreate2(file(), path.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
   if (!space.ok() || !d.ok()) writeFail(m_path, path, "cannot create text dataset");
+  // The write converts one variable-length element; HDF5's default conversion and background
+  // buffers (1 MiB each, zeroed at every write) are far more than it needs.
+  Hid dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+  if (!dxpl.ok() || H5Pset_buffer(dxpl.get(), kTextConversionBuffer, nullptr, nullptr) < 0)
+    writeFail(m_path, path, "cannot set up the text transfer");
   const char* data = text.c_str();
-  if (H5Dwrite(d.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &data) < 0)
+  if (H5Dwrite(d.get(), type.get(), H5S_ALL, H5S_ALL, dxpl.get(), &data) < 0)
     writeFail(m_path, path, "cannot write text dataset");
   describe(d.get(), m_path, path, "1", long_name);
 }
