@@ -213,9 +213,14 @@ Hid createDataset(hid_t f, const std::string& file, const std::string& path, hid
 }
 
 template <class T>
-void writeAll(hid_t d, const std::string& file, const std::string& path, const std::vector<T>& data) {
-  if (!data.empty() && H5Dwrite(d, H5Type<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+void writeAll(hid_t d, const std::string& file, const std::string& path, const T* data, std::size_t n) {
+  if (n > 0 && H5Dwrite(d, H5Type<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     writeFail(file, path, "cannot write data");
+}
+
+template <class T>
+void writeAll(hid_t d, const std::string& file, const std::string& path, const std::vector<T>& data) {
+  writeAll(d, file, path, data.data(), data.size());
 }
 
 std::vector<hsize_t> extent(hid_t d) {
@@ -331,6 +336,7 @@ std::int64_t H5Writer::file() const {
 void H5Writer::commit() {
   const hid_t f = file();
   checkAttachedLengths();
+  writeReferenceLists();
   closeScales();
   // The id is given up whether or not the close succeeds: a failed H5Fclose (full disk while
   // flushing) must not be repeated by the destructor, which only removes the temporary file.
@@ -360,8 +366,8 @@ std::uint64_t H5Writer::scaleLength(const std::string& scale) const {
 }
 
 void H5Writer::closeScales() {
-  for (const auto& s : m_scale_ids) H5Dclose(s.second);
-  m_scale_ids.clear();
+  for (const auto& s : m_scales) H5Dclose(s.second.id);
+  m_scales.clear();
 }
 
 template <class T>
@@ -384,42 +390,92 @@ void H5Writer::writeScale(const std::string& group, const std::string& name,
   writeScaleImpl(group, name, values, units, long_name);
 }
 
-void H5Writer::attach(hid_t dataset_id, const std::string& dataset, const std::string& scale, unsigned dim) {
-  auto s = m_scale_ids.find(scale);
-  if (s == m_scale_ids.end()) {
-    const hid_t id = H5Dopen2(file(), scale.c_str(), H5P_DEFAULT);
-    if (id < 0) writeFail(m_path, dataset, "cannot attach scale " + scale + " to axis " + std::to_string(dim));
-    s = m_scale_ids.emplace(scale, id).first;
+// The dimension-scale attributes in the layout of HDF5 1.10's H5DSattach_scale (hl/src/H5DS.c),
+// each written once: DIMENSION_LIST on the dataset here (per axis a variable-length list of object
+// references to its scales), REFERENCE_LIST on each scale at commit (per attached axis the
+// dataset's object reference and the axis, in attach order). H5DSattach_scale rewrites the scale's
+// whole REFERENCE_LIST and opens every dataset already in it at each attach, which is quadratic
+// in the series of one scale (/trajectory/time has ~80).
+void H5Writer::attach(hid_t dataset_id, const std::string& dataset, const std::vector<std::string>& scales) {
+  const auto fail = [&](std::size_t dim) {
+    writeFail(m_path, dataset, "cannot attach scale " + scales[dim] + " to axis " + std::to_string(dim));
+  };
+  std::vector<hobj_ref_t> to_scale(scales.size());
+  for (std::size_t dim = 0; dim < scales.size(); ++dim) {
+    auto s = m_scales.find(scales[dim]);
+    if (s == m_scales.end()) {
+      OpenScale open{H5Dopen2(file(), scales[dim].c_str(), H5P_DEFAULT), 0};
+      if (open.id < 0) fail(dim);
+      s = m_scales.emplace(scales[dim], open).first;  // closed by closeScales() from here on
+      hobj_ref_t ref = 0;
+      if (H5Rcreate(&ref, open.id, ".", H5R_OBJECT, -1) < 0) fail(dim);
+      s->second.ref = ref;
+    }
+    to_scale[dim] = s->second.ref;
   }
-  if (H5DSattach_scale(dataset_id, s->second, dim) < 0)
-    writeFail(m_path, dataset, "cannot attach scale " + scale + " to axis " + std::to_string(dim));
-  m_attachments.push_back({dataset, scale, dim});
+  hobj_ref_t self = 0;
+  if (H5Rcreate(&self, dataset_id, ".", H5R_OBJECT, -1) < 0) fail(0);
+  std::vector<hvl_t> lists(scales.size());
+  for (std::size_t dim = 0; dim < scales.size(); ++dim) lists[dim] = {1, &to_scale[dim]};
+  const hsize_t rank = scales.size();
+  Hid type(H5Tvlen_create(H5T_STD_REF_OBJ), H5Tclose);
+  Hid space(H5Screate_simple(1, &rank, nullptr), H5Sclose);
+  if (!type.ok() || !space.ok()) fail(0);
+  Hid a(H5Acreate2(dataset_id, "DIMENSION_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.ok() || H5Awrite(a.get(), type.get(), lists.data()) < 0) fail(0);
+  for (std::size_t dim = 0; dim < scales.size(); ++dim)
+    m_attachments.push_back({dataset, scales[dim], static_cast<unsigned>(dim), self});
+}
+
+void H5Writer::writeReferenceLists() {
+  struct Entry {  // H5DS's ds_list_t
+    hobj_ref_t dataset;
+    int dimension;
+  };
+  std::map<std::string, std::vector<Entry>> lists;
+  for (const auto& a : m_attachments) lists[a.scale].push_back({a.dataset_ref, static_cast<int>(a.dim)});
+  Hid type(H5Tcreate(H5T_COMPOUND, sizeof(Entry)), H5Tclose);
+  if (!type.ok() || H5Tinsert(type.get(), "dataset", HOFFSET(Entry, dataset), H5T_STD_REF_OBJ) < 0 ||
+      H5Tinsert(type.get(), "dimension", HOFFSET(Entry, dimension), H5T_NATIVE_INT) < 0)
+    writeFail(m_path, "", "cannot make the REFERENCE_LIST type");
+  for (const auto& [scale, entries] : lists) {
+    const hsize_t n = entries.size();
+    Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+    Hid a(H5Acreate2(m_scales.at(scale).id, "REFERENCE_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose);
+    if (!space.ok() || !a.ok() || H5Awrite(a.get(), type.get(), entries.data()) < 0)
+      writeFail(m_path, scale, "cannot write the scale's REFERENCE_LIST");
+  }
 }
 
 template <class T>
 void H5Writer::writeSeriesImpl(const std::string& group, const std::string& name, const std::string& scale,
-                               const std::vector<T>& data, const std::string& units,
+                               const T* data, std::size_t n, const std::string& units,
                                const std::string& long_name) {
   const std::string g = absPath(group), p = join(g, name), sp = scalePath(g, scale);
   checkName(m_path, g, name);
   checkDescription(m_path, p, units, long_name);
   ensureGroup(g);
-  const hsize_t n = scaleLength(sp);
-  if (n != data.size())
-    throw OutputError(
-        m_path, p,
-        "has " + std::to_string(data.size()) + " values but scale " + sp + " has " + std::to_string(n));
-  Hid d = createDataset(file(), m_path, p, H5Type<T>::stored(), {data.size()}, 0);
-  writeAll(d.get(), m_path, p, data);
+  const hsize_t len = scaleLength(sp);
+  if (len != n)
+    throw OutputError(m_path, p, "has " + std::to_string(n) + " values but scale " + sp + " has " + std::to_string(len));
+  Hid d = createDataset(file(), m_path, p, H5Type<T>::stored(), {n}, 0);
+  writeAll(d.get(), m_path, p, data, n);
   describe(d.get(), m_path, p, units, long_name);
-  created(p, {data.size()}, false);
-  attach(d.get(), p, sp, 0);
+  created(p, {n}, false);
+  attach(d.get(), p, {sp});
 }
 
 void H5Writer::writeSeries(const std::string& group, const std::string& name, const std::string& scale,
                            const std::vector<double>& data, const std::string& units,
                            const std::string& long_name) {
-  writeSeriesImpl(group, name, scale, data, units, long_name);
+  writeSeriesImpl(group, name, scale, data.data(), data.size(), units, long_name);
+}
+
+void H5Writer::writeSeries(const std::string& group, const std::string& name, const std::string& scale,
+                           const double* data, std::size_t n, const std::string& units,
+                           const std::string& long_name) {
+  writeSeriesImpl(group, name, scale, data, n, units, long_name);
 }
 
 void H5Writer::write2D(const std::string& group, const std::string& name,
@@ -439,8 +495,7 @@ void H5Writer::write2D(const std::string& group, const std::string& name,
   writeAll(d.get(), m_path, p, data);
   describe(d.get(), m_path, p, units, long_name);
   created(p, {rows, cols}, false);
-  attach(d.get(), p, rowScale, 0);
-  attach(d.get(), p, colScale, 1);
+  attach(d.get(), p, {rowScale, colScale});
 }
 
 void H5Writer::createAppendableScale(const std::string& group, const std::string& name, H5Numeric type,
@@ -469,7 +524,7 @@ void H5Writer::createAppendableSeries(const std::string& group, const std::strin
   Hid d = createDataset(file(), m_path, p, storedType(type), {0}, chunk);
   describe(d.get(), m_path, p, units, long_name);
   created(p, {0}, false);
-  attach(d.get(), p, sp, 0);
+  attach(d.get(), p, {sp});
 }
 
 template <class T>
@@ -511,6 +566,10 @@ void H5Writer::checkAttachedLengths() const {
   }
 }
 
+namespace {
+constexpr std::size_t kTextConversionBuffer = 4096;  // bytes; one element needs sizeof(char*)
+}  // namespace
+
 void H5Writer::writeText(const std::string& group, const std::string& name, const std::string& text,
                          const std::string& long_name) {
   const std::string g = absPath(group), path = (g == "/" ? "" : g) + "/" + name;
@@ -521,8 +580,13 @@ void H5Writer::writeText(const std::string& group, const std::string& name, cons
   Hid space(H5Screate(H5S_SCALAR), H5Sclose);
   Hid d(H5Dcreate2(file(), path.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
   if (!space.ok() || !d.ok()) writeFail(m_path, path, "cannot create text dataset");
+  // The write converts one variable-length element; HDF5's default conversion and background
+  // buffers (1 MiB each, zeroed at every write) are far more than it needs.
+  Hid dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+  if (!dxpl.ok() || H5Pset_buffer(dxpl.get(), kTextConversionBuffer, nullptr, nullptr) < 0)
+    writeFail(m_path, path, "cannot set up the text transfer");
   const char* data = text.c_str();
-  if (H5Dwrite(d.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &data) < 0)
+  if (H5Dwrite(d.get(), type.get(), H5S_ALL, H5S_ALL, dxpl.get(), &data) < 0)
     writeFail(m_path, path, "cannot write text dataset");
   describe(d.get(), m_path, path, "1", long_name);
 }
@@ -585,7 +649,7 @@ void H5Writer::setInt32ArrayAttr(const std::string& object, const std::string& n
   template void H5Writer::writeScaleImpl(const std::string&, const std::string&, const std::vector<T>&,   \
                                          const std::string&, const std::string&);                         \
   template void H5Writer::writeSeriesImpl(const std::string&, const std::string&, const std::string&,     \
-                                          const std::vector<T>&, const std::string&, const std::string&); \
+                                          const T*, std::size_t, const std::string&, const std::string&); \
   template void H5Writer::appendImpl(const std::string&, const std::string&, const std::vector<T>&);
 LVSIM_H5_INSTANTIATE(std::int8_t)
 LVSIM_H5_INSTANTIATE(std::int32_t)

@@ -69,8 +69,11 @@ class H5Writer {
   template <class Int, IfH5Int<Int> = 0>
   void writeSeries(const std::string& group, const std::string& name, const std::string& scale,
                    const std::vector<Int>& data, const std::string& units, const std::string& long_name) {
-    writeSeriesImpl(group, name, scale, data, units, long_name);
+    writeSeriesImpl(group, name, scale, data.data(), data.size(), units, long_name);
   }
+  // The same from n contiguous values (a column of a run record, without copying it out).
+  void writeSeries(const std::string& group, const std::string& name, const std::string& scale, const double* data,
+                   std::size_t n, const std::string& units, const std::string& long_name);
 
   // 2-D float64 dataset [scales[0], scales[1]]; data is row-major with rows x cols = the scales'
   // lengths.
@@ -114,14 +117,19 @@ class H5Writer {
   struct Attachment {
     std::string dataset, scale;
     unsigned dim;
+    std::uint64_t dataset_ref;  // HDF5 object reference to the dataset (its REFERENCE_LIST entry)
+  };
+  struct OpenScale {
+    std::int64_t id;
+    std::uint64_t ref;  // object reference to the scale (DIMENSION_LIST entries)
   };
   std::int64_t file() const;  // the open file id; throws once committed
   template <class T>
   void writeScaleImpl(const std::string& group, const std::string& name, const std::vector<T>& values,
                       const std::string& units, const std::string& long_name);
   template <class T>
-  void writeSeriesImpl(const std::string& group, const std::string& name, const std::string& scale,
-                       const std::vector<T>& data, const std::string& units, const std::string& long_name);
+  void writeSeriesImpl(const std::string& group, const std::string& name, const std::string& scale, const T* data,
+                       std::size_t n, const std::string& units, const std::string& long_name);
   template <class T>
   void appendImpl(const std::string& group, const std::string& name, const std::vector<T>& data);
   template <class T>
@@ -135,7 +143,8 @@ class H5Writer {
   void ensureGroup(const std::string& group);
   void created(const std::string& dataset, std::vector<std::uint64_t> dims, bool scale);
   std::uint64_t scaleLength(const std::string& scale) const;
-  void attach(std::int64_t dataset_id, const std::string& dataset, const std::string& scale, unsigned dim);
+  void attach(std::int64_t dataset_id, const std::string& dataset, const std::vector<std::string>& scales);
+  void writeReferenceLists();
   void closeScales();
   void checkAttachedLengths() const;
 
@@ -145,7 +154,7 @@ class H5Writer {
   std::vector<Attachment> m_attachments;
   std::set<std::string> m_groups;
   std::map<std::string, Created> m_created;
-  std::map<std::string, std::int64_t> m_scale_ids;  // scales kept open for attach(); closed before the file
+  std::map<std::string, OpenScale> m_scales;  // scales kept open for attach() and commit; closed before the file
 };
 
 // Provenance of an output file: root attributes, except the texts of the input files
