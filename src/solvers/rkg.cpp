@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -69,18 +70,45 @@ void RkgStepper::step(const RkgRhs& f, double t, double h, Eigen::VectorXd& y,
   rhs_evals_ += 4;
 }
 
+namespace {
+
+// Gill's update of one element, or of two at once as a GCC/Clang vector of two doubles (packed
+// SSE2 arithmetic, lane by lane the same IEEE operations in the same order, so the same values).
+template <class V>
+void gillUpdate(V k_f, V& y, V& q, double h, double a, double b, double c) {
+  const V k = h * k_f;
+  const V y_old = y;
+  y = y_old + a * (k - b * q);
+  const V r_stored = y - y_old;  // exact when |increment| <= |y| (Sterbenz)
+  q += 3.0 * r_stored - c * k;
+}
+
+using DoublePair = double __attribute__((vector_size(2 * sizeof(double))));
+
+// One Gill stage on the raw arrays (k_f = the stage's f), two elements at a time: the plain loop
+// stayed scalar at -O2 (20 instructions per element, 13 % of an RKG exact run).
+void gillStage(int j, double h, Eigen::Index n, const double* k_f, double* y, double* q) {
+  const double a = kGillA[j], b = kGillB[j], c = kGillC[j];
+  Eigen::Index i = 0;
+  for (; i + 1 < n; i += 2) {
+    DoublePair kv, yv, qv;
+    std::memcpy(&kv, k_f + i, sizeof kv);
+    std::memcpy(&yv, y + i, sizeof yv);
+    std::memcpy(&qv, q + i, sizeof qv);
+    gillUpdate(kv, yv, qv, h, a, b, c);
+    std::memcpy(y + i, &yv, sizeof yv);
+    std::memcpy(q + i, &qv, sizeof qv);
+  }
+  if (i < n) gillUpdate(k_f[i], y[i], q[i], h, a, b, c);
+}
+
+}  // namespace
+
 void RkgStepper::stepGill(const RkgRhs& f, double t, double h, Eigen::VectorXd& y, double t_last) {
   const double tj[4] = {t, t + 0.5 * h, t + 0.5 * h, t_last};
-  const Eigen::Index n = y.size();
   for (int j = 0; j < 4; ++j) {
     f(tj[j], y.data(), k_.data());
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double k = h * k_(i);
-      const double y_old = y(i);
-      y(i) = y_old + kGillA[j] * (k - kGillB[j] * q_(i));
-      const double r_stored = y(i) - y_old;  // exact when |increment| <= |y| (Sterbenz)
-      q_(i) += 3.0 * r_stored - kGillC[j] * k;
-    }
+    gillStage(j, h, y.size(), k_.data(), y.data(), q_.data());
   }
 }
 
