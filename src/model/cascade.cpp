@@ -1,6 +1,7 @@
 #include "lvsim/model/cascade.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
@@ -45,8 +46,17 @@ bool cascadeKUsed(int n) { return n >= 67 && n <= 163 && !(n >= 74 && n <= 85); 
 
 CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_conditioning) {
   CascadeCoefficients out;
+  computeCascade(c, locked, out, check_conditioning);
+  return out;
+}
+
+void computeCascade(const Section2& c, bool locked, CascadeCoefficients& out, bool check_conditioning) {
   out.locked = locked;
+  out.cond_A_se = 0;
+  out.Q[0] = 0;
   auto& K = out.K;
+  std::fill(K.begin(), K.begin() + 67, 0.0);  // the unused entries (cascadeKUsed)
+  std::fill(K.begin() + 74, K.begin() + 86, 0.0);
   // Held on the stop the engine columns vanish: B_E = C_E = D_E = 0 in every closed form.
   const double B_E = locked ? 0.0 : c.B_E, C_E = locked ? 0.0 : c.C_E, L_E = c.L_E, J_E = c.J_E;
   const Vec3 D_E = locked ? Vec3::Zero() : Vec3(c.D_E);
@@ -123,7 +133,6 @@ CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_co
   K[155] = c.N_eta(1, 2), K[156] = c.N_eta(2, 0), K[157] = c.N_eta(2, 1);
   K[158] = c.N_etadot(0, 1), K[159] = c.N_etadot(0, 2), K[160] = c.N_etadot(1, 0);
   K[161] = c.N_etadot(1, 2), K[162] = c.N_etadot(2, 0), K[163] = c.N_etadot(2, 1);
-  return out;
 }
 
 Vec9 cascadeAccelerations(const CascadeCoefficients& k, const Section2& c, const Vec9& q, const Vec9& qd,

@@ -379,7 +379,7 @@ const CascadeCoefficients& ClosedLoopVehicle::cascadeSet(bool locked) {
   CascadeCoefficients& k = locked ? k_locked_ : k_free_;
   if (!ok) {
     if (options_.accel == AccelMethod::CascadeExact) {
-      k = computeCascade(c_, locked, false);  // conditioning checked at construction
+      computeCascade(c_, locked, k, false);  // conditioning checked at construction
     } else {
       table_.evaluateCascade(cache_t_, locked, k);
     }
@@ -437,9 +437,12 @@ void ClosedLoopVehicle::checkCascadeConditioning() const {
     if (!p.error.empty()) throw std::domain_error(p.error);
 }
 
-ClosedLoopVehicle::Affine ClosedLoopVehicle::realAffine(double t) const {
+// The wind alpha_w(t) is kept for the evaluations at one time, like the coefficients (its table
+// search was 3 % of an RKG exact run).
+ClosedLoopVehicle::Affine ClosedLoopVehicle::realAffine(double t) {
+  if (t != wind_t_) wind_ = alpha_w_.empty() ? 0.0 : alpha_w_(t), wind_t_ = t;
   Affine a;
-  a.alpha_w = alpha_w_.empty() ? 0.0 : alpha_w_(t);
+  a.alpha_w = wind_;
   a.beta_max = stop_.beta_max;
   return a;
 }

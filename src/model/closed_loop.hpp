@@ -259,7 +259,7 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   const CascadeCoefficients& cascadeSet(bool locked);
   const Eigen::PartialPivLU<Mat9>& massLu(GimbalMode mode);
   void checkCascadeConditioning() const;
-  Affine realAffine(double t) const;
+  Affine realAffine(double t);
   RigidAero rigidAero(double t, double alpha, const Affine& a) const;
   Vec9 accelerations(const Vec9& q, const Vec9& qd, double beta_A, double alpha, const RigidAero& aero,
                      GimbalMode mode, double beta_max);
@@ -296,6 +296,7 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   // The gains at gains_t_ in the segment that began at gains_t0_ (gainsAt; NaN: none yet).
   double gains_t_ = std::numeric_limits<double>::quiet_NaN(), gains_t0_ = 0;
   Gains gains_{};
+  double wind_t_ = std::numeric_limits<double>::quiet_NaN(), wind_ = 0;  // alpha_w at wind_t_ (realAffine)
   Eigen::VectorXd work_;
   // Work vectors sized once (the RHS, Jacobian and mass-matrix paths allocate nothing): jacobian()'s
   // unit vector and column (the column also massMatrix()'s), and y = 0.
