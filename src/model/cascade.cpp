@@ -1,7 +1,6 @@
 #include "lvsim/model/cascade.hpp"
 
 #include <Eigen/LU>
-#include <algorithm>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
@@ -53,10 +52,7 @@ CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_co
 void computeCascade(const Section2& c, bool locked, CascadeCoefficients& out, bool check_conditioning) {
   out.locked = locked;
   out.cond_A_se = 0;
-  out.Q[0] = 0;
   auto& K = out.K;
-  std::fill(K.begin(), K.begin() + 67, 0.0);  // the unused entries (cascadeKUsed)
-  std::fill(K.begin() + 74, K.begin() + 86, 0.0);
   // Held on the stop the engine columns vanish: B_E = C_E = D_E = 0 in every closed form.
   const double B_E = locked ? 0.0 : c.B_E, C_E = locked ? 0.0 : c.C_E, L_E = c.L_E, J_E = c.J_E;
   const Vec3 D_E = locked ? Vec3::Zero() : Vec3(c.D_E);
@@ -148,7 +144,7 @@ Vec9 cascadeAccelerations(const CascadeCoefficients& k, const Section2& c, const
   const auto ysd = qd.segment<kTanks>(kYs);
   const Vec3 eta(e1, e2, e3);
 
-  double F[25] = {};
+  double F[25];  // F[1..24], each written before it is read (no zero fill: 30 instructions per call)
   F[1] = c.U_t * phi + aero.Y + c.B_t * beta + c.G_tl.dot(eta) - K[86] * betad - K[87] * db - K[88] * phi;
   F[2] = aero.phi - c.B_r * beta + c.N_rl.dot(ys) + c.G_rl.dot(eta) - K[89] * betad - K[90] * db -
          K[91] * phi;

@@ -20,9 +20,10 @@ struct CascadeCoefficients {
 // that checked the conditioning where it matters already (the exact RKG path checks its table's
 // nodes and midpoints once, ClosedLoopVehicle); the same K, C and Q bit for bit.
 CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_conditioning = true);
-// The same into `out` (every member written, the unused K entries zeroed): the exact RKG path
-// keeps one set per gimbal state and recomputes it at every new time, and a returned set cost a
-// zero-filled temporary and its copy (about 370 of 1 900 instructions per set).
+// The same into `out`: every member but the unused K entries (cascadeKUsed), which are left as
+// they are (zero in a set that only this, the table interpolation or a default construction wrote).
+// The exact RKG path keeps one set per gimbal state and recomputes it at every new time, and a
+// returned set cost a zero-filled temporary and its copy (about 370 of 1 900 instructions per set).
 void computeCascade(const Section2& c, bool locked, CascadeCoefficients& out, bool check_conditioning = true);
 
 // Accelerations q'' by the cascade B.5-B.33 (no linear solve). mode selects the beta terms (a

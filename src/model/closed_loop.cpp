@@ -17,14 +17,22 @@ struct Segment {
   double a = 1, b = 0, h = 0;  // value = a y_i + b y_{i+1} (+ spline term)
 };
 
-Segment locate(const std::vector<double>& x, double t) {
+// hint (optional, in and out): the segment of the caller's previous time. A caller stepping in
+// time mostly stays on it, and then the binary search (about 90 instructions over the reference
+// table) is skipped: the hint is taken only where upper_bound would give the same segment.
+Segment locate(const std::vector<double>& x, double t, std::size_t* hint = nullptr) {
   Segment s;
   if (x.size() < 2 || t <= x.front()) return s;
   if (t >= x.back()) {
     s.i = x.size() - 2, s.a = 0, s.b = 1, s.h = x.back() - x[s.i];
     return s;
   }
-  s.i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin()) - 1;
+  if (hint && *hint + 1 < x.size() && x[*hint] <= t && t < x[*hint + 1]) {
+    s.i = *hint;
+  } else {
+    s.i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin()) - 1;
+    if (hint) *hint = s.i;
+  }
   s.h = x[s.i + 1] - x[s.i];
   s.b = (t - x[s.i]) / s.h, s.a = 1 - s.b;
   return s;
@@ -153,14 +161,14 @@ CoefficientTable::Flat CoefficientTable::flatten(const std::vector<std::vector<d
   return f;
 }
 
-void CoefficientTable::interpolate(const Flat& f, double t, double* out) const {
+void CoefficientTable::interpolate(const Flat& f, double t, double* out, std::size_t* hint) const {
   const std::size_t nn = times_.size(), nf = static_cast<std::size_t>(f.nfield);
   const double* v0 = f.v.data();
   if (nn == 1) {
     std::copy(v0, v0 + nf, out);
     return;
   }
-  const Segment s = locate(times_, t);
+  const Segment s = locate(times_, t, hint);
   v0 += s.i * nf;
   // Per field y = a v_i + b v_{i+1} (+ wa d2_i + wb d2_{i+1}), as Eigen's packets (no fused
   // multiply-add: -ffp-contract=off and no FMA target), so the same value as a scalar loop.
@@ -175,11 +183,11 @@ void CoefficientTable::interpolate(const Flat& f, double t, double* out) const {
   }
 }
 
-void CoefficientTable::evaluate(double t, Section2& out) const {
+void CoefficientTable::evaluate(double t, Section2& out, std::size_t* segment) const {
   // One interpolation loop into a flat buffer, copied into the fields' block (no allocation).
   const Section2Block& b = section2Block();
   double buf[kMaxSection2Fields];
-  interpolate(section2_, t, buf);
+  interpolate(section2_, t, buf, segment);
   std::memcpy(reinterpret_cast<char*>(&out) + b.first, buf, b.n * sizeof(double));
   out.t = t;
 }
@@ -212,10 +220,10 @@ void CoefficientTable::computeCascadeTables() {
   setCascadeTables(std::move(f), std::move(l));
 }
 
-void CoefficientTable::evaluateCascade(double t, bool locked, CascadeCoefficients& out) const {
+void CoefficientTable::evaluateCascade(double t, bool locked, CascadeCoefficients& out, std::size_t* segment) const {
   if (!hasCascadeTables()) throw std::logic_error("coefficient table has no cascade tables");
   double buf[164 + 9 + 10 + 1];
-  interpolate(locked ? cascade_locked_flat_ : cascade_free_flat_, t, buf);
+  interpolate(locked ? cascade_locked_flat_ : cascade_free_flat_, t, buf, segment);
   std::copy(buf, buf + 164, out.K.begin());
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) out.C(j, i) = buf[164 + 3 * j + i];
@@ -365,7 +373,7 @@ Eigen::VectorXd Outputs::values() const {
 
 void ClosedLoopVehicle::updateCoefficients(double t) {
   if (t == cache_t_) return;
-  table_.evaluate(t, c_);
+  table_.evaluate(t, c_, &segment_);
   k_free_ok_ = k_locked_ok_ = false;  // the cascade sets follow on demand (cascadeSet)
   lu_free_ok_ = lu_held_ok_ = false;  // and so does the LU of M (massLu)
   cache_t_ = t;
@@ -381,7 +389,7 @@ const CascadeCoefficients& ClosedLoopVehicle::cascadeSet(bool locked) {
     if (options_.accel == AccelMethod::CascadeExact) {
       computeCascade(c_, locked, k, false);  // conditioning checked at construction
     } else {
-      table_.evaluateCascade(cache_t_, locked, k);
+      table_.evaluateCascade(cache_t_, locked, k, &segment_);
     }
     ok = true;
   }
@@ -511,7 +519,8 @@ void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, con
   if (!one && control_.option2_printed_form) s.beta_c += g.g3 * qd(kY) + g.g4 * s.qdd(kY);  // E8 as printed
 
   if (!ydot) return;
-  for (int i = 0; i < kDof; ++i) ydot[i] = qd(i), ydot[kDof + i] = s.qdd(i);
+  std::memcpy(ydot, qd.data(), kDof * sizeof(double));  // (an element loop: 64 instructions)
+  std::memcpy(ydot + kDof, s.qdd.data(), kDof * sizeof(double));
   if (mode != GimbalMode::Free) ydot[kBeta] = ydot[kDof + kBeta] = 0.0;  // beta held at the stop
   rate_.derivative(x_rate, s.r_i, ydot + lay_.rate);
   pos_.derivative(x_pos, u_pos, ydot + lay_.pos);

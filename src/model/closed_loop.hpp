@@ -45,8 +45,11 @@ class CoefficientTable {
   void computeCascadeTables();  // computeCascade at every node (what the 1967 Data Program did)
   bool hasCascadeTables() const { return !cascade_free_.empty(); }
 
-  void evaluate(double t, Section2& out) const;  // out.t = t
-  void evaluateCascade(double t, bool locked, CascadeCoefficients& out) const;  // needs the tables
+  // out.t = t. segment (optional, in and out): the table segment of the caller's previous time, a
+  // hint for a caller stepping in time (the same values with or without it).
+  void evaluate(double t, Section2& out, std::size_t* segment = nullptr) const;
+  void evaluateCascade(double t, bool locked, CascadeCoefficients& out,
+                       std::size_t* segment = nullptr) const;  // needs the tables
   const std::vector<double>& breakpoints() const { return times_; }
   const std::vector<Section2>& nodes() const { return nodes_; }
   Interp interp() const { return interp_; }
@@ -57,7 +60,7 @@ class CoefficientTable {
     std::vector<double> v, d2;
   };
   Flat flatten(const std::vector<std::vector<double>>& per_node) const;
-  void interpolate(const Flat& f, double t, double* out) const;
+  void interpolate(const Flat& f, double t, double* out, std::size_t* segment) const;
 
   std::vector<double> times_;
   std::vector<Section2> nodes_;
@@ -286,8 +289,9 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   double segment_t0_ = std::numeric_limits<double>::infinity();  // no segment: right values
   std::vector<double> gain_breaks_;
   bool aero_table_active_ = false;
-  // Cache of the coefficients at cache_t_.
+  // Cache of the coefficients at cache_t_, and the table segment of the last new time (a hint).
   double cache_t_;
+  std::size_t segment_ = 0;
   Section2 c_;
   CascadeCoefficients k_free_, k_locked_;
   bool k_free_ok_ = false, k_locked_ok_ = false;  // the set is that of cache_t_

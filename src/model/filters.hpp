@@ -128,8 +128,10 @@ class LinearBlock {
   std::array<double, kMaxStates> c_{};
 
   // f(std::integral_constant<int, size()>): the loops below with a compile-time size, unrolled.
+  // Always inlined into the caller: as a call of its own (GCC's choice at -O2) the call and the
+  // switch cost as much as a 4-state product (about 30 instructions per call, 4 calls per RHS).
   template <class F>
-  void dispatch(F&& f) const {
+  [[gnu::always_inline]] void dispatch(F&& f) const {
     switch (n_) {
       case 1: return f(std::integral_constant<int, 1>{});
       case 2: return f(std::integral_constant<int, 2>{});

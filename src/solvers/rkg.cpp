@@ -193,6 +193,8 @@ class RkgRun {
   // Work vectors of a step, sized at the start: the step loop allocates nothing.
   Eigen::VectorXd g0_, g1_, g_loc_, y0_, q0_, y_before_;
   std::vector<Candidate> cands_;
+  // g1_ holds the witnesses at the state the next step starts from (no event, no new segment since).
+  bool g_carried_ = false;
 };
 
 void RkgRun::checkOptions(double t0, const Eigen::VectorXd& y) const {
@@ -234,7 +236,8 @@ void RkgRun::rhs(double t, const double* y, double* ydot) {
 
 // A non-finite state is a failure at t naming the non-finite components.
 void RkgRun::checkFinite(double t, const Eigen::VectorXd& y) const {
-  if (y.allFinite()) return;
+  // x * 0 is 0 for a finite x and NaN otherwise: one vectorised sum (allFinite's loop is not).
+  if ((y.array() * 0.0).sum() == 0.0) return;
   const auto names = model_.stateNames();
   std::vector<WeightedError> bad;
   for (Eigen::Index i = 0; i < y.size(); ++i)
@@ -327,9 +330,13 @@ bool RkgRun::handle(double t, Eigen::VectorXd& y, int witness, int direction) {
 // One step from t towards target, possibly shortened onto a located event. Returns the time
 // reached; y holds the state there, events handled.
 double RkgRun::stepWithEvents(double t, double target, bool on_breakpoint, Eigen::VectorXd& y) {
-  witnessValues(t, y, g0_);
-  y0_ = y;
-  q0_ = stepper_.registerQ();
+  if (g_carried_) std::swap(g0_, g1_);  // g at (t, y) is the last step's g1: the same values
+  else witnessValues(t, y, g0_);
+  g_carried_ = false;
+  if (opt_.rule == StopRule::located) {  // the step start, for the located crossing
+    y0_ = y;
+    q0_ = stepper_.registerQ();
+  }
   const Eigen::VectorXd &g0 = g0_, &y0 = y0_, &q0 = q0_;
   const double h = target - t;
   stepper_.step(f_, t, h, y, on_breakpoint);
@@ -343,7 +350,10 @@ double RkgRun::stepWithEvents(double t, double target, bool on_breakpoint, Eigen
   witnessValues(t_new, y, g1_);
   findCrossings(g0, g1_, h);
   const std::vector<Candidate>& cands = cands_;
-  if (cands.empty()) return t_new;
+  if (cands.empty()) {
+    g_carried_ = true;  // nothing changed y or the mode after g1: the next step starts with it
+    return t_new;
+  }
   if (opt_.rule == StopRule::located) {
     Eigen::VectorXd y_best = y, q_best = stepper_.registerQ(), y_c, q_c;
     const Eigen::VectorXd y_full = y, q_full = q_best;
@@ -403,6 +413,7 @@ StatMap RkgRun::run(double t0, Eigen::VectorXd& y) {
     if (on_bp && t == target) {
       ++counts_.breakpoints;
       model_.beginSegment(t);  // the next step starts on the new side of the discontinuity
+      g_carried_ = false;      // and a witness may read the segment (a gain switch)
     }
     if (t == t_grid) {
       ++n;
