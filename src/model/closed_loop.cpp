@@ -1,5 +1,7 @@
 #include "lvsim/model/closed_loop.hpp"
 
+#include "lvsim/model/double_pair.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -41,12 +43,11 @@ Segment locate(const std::vector<double>& x, double t, std::size_t* hint = nullp
 // The Section 2 fields lie in memory as one block of doubles (checked once against visitSection2,
 // the one field list; a gap or a member that is not a double throws std::logic_error). The table
 // keeps each node's fields in that memory order, so that CoefficientTable::evaluate interpolates
-// them in one vectorised loop and copies the block into the struct at once (the visitor, a call per
-// field, cost 3 450 instructions per interpolation; this about 600).
+// them in one vectorised loop straight into the struct's block (the visitor, a call per field,
+// cost 3 450 instructions per interpolation).
 struct Section2Block {
   std::size_t first = 0, n = 0;  // byte offset of the first field, number of fields
 };
-constexpr std::size_t kMaxSection2Fields = sizeof(Section2) / sizeof(double);
 
 const Section2Block& section2Block() {
   static const Section2Block block = [] {
@@ -161,34 +162,58 @@ CoefficientTable::Flat CoefficientTable::flatten(const std::vector<std::vector<d
   return f;
 }
 
-void CoefficientTable::interpolate(const Flat& f, double t, double* out, std::size_t* hint) const {
+namespace {
+
+// Per field y = a v_i + b v_{i+1} (+ wa d2_i + wb d2_{i+1}) for one field or two (DoublePair):
+// the operations of the earlier Eigen array expression, per element in the same order.
+template <class V>
+V interpolated(V v0, V v1, double a, double b) { return a * v0 + b * v1; }
+template <class V>
+V interpolated(V v0, V v1, V d0, V d1, double a, double b, double wa, double wb) {
+  return interpolated(v0, v1, a, b) + (wa * d0 + wb * d1);
+}
+
+}  // namespace
+
+// Into the bytes at `out` (memcpy per pair: `out` may be the fields' block of a Section2), two
+// fields at a time without a call per field (an Eigen expression into a buffer and its copy into
+// the struct cost 980 instructions per time).
+void CoefficientTable::interpolate(const Flat& f, double t, void* out, std::size_t* hint) const {
   const std::size_t nn = times_.size(), nf = static_cast<std::size_t>(f.nfield);
   const double* v0 = f.v.data();
+  char* dst = static_cast<char*>(out);
   if (nn == 1) {
-    std::copy(v0, v0 + nf, out);
+    std::memcpy(dst, v0, nf * sizeof(double));
     return;
   }
   const Segment s = locate(times_, t, hint);
   v0 += s.i * nf;
-  // Per field y = a v_i + b v_{i+1} (+ wa d2_i + wb d2_{i+1}), as Eigen's packets (no fused
-  // multiply-add: -ffp-contract=off and no FMA target), so the same value as a scalar loop.
-  using Values = Eigen::Map<const Eigen::ArrayXd>;
-  const auto n = static_cast<Eigen::Index>(nf);
-  Eigen::Map<Eigen::ArrayXd> y(out, n);
-  y = s.a * Values(v0, n) + s.b * Values(v0 + nf, n);
+  const double* v1 = v0 + nf;
+  std::size_t k = 0;
   if (interp_ == Interp::Cubic && nn > 2) {
     const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
     const double* d0 = f.d2.data() + s.i * nf;
-    y += wa * Values(d0, n) + wb * Values(d0 + nf, n);
+    const double* d1 = d0 + nf;
+    for (; k + 1 < nf; k += 2)
+      storePair(dst + k * sizeof(double), interpolated(loadPair(v0 + k), loadPair(v1 + k), loadPair(d0 + k),
+                                                       loadPair(d1 + k), s.a, s.b, wa, wb));
+    if (k < nf) {
+      const double y = interpolated(v0[k], v1[k], d0[k], d1[k], s.a, s.b, wa, wb);
+      std::memcpy(dst + k * sizeof(double), &y, sizeof y);
+    }
+    return;
+  }
+  for (; k + 1 < nf; k += 2)
+    storePair(dst + k * sizeof(double), interpolated(loadPair(v0 + k), loadPair(v1 + k), s.a, s.b));
+  if (k < nf) {
+    const double y = interpolated(v0[k], v1[k], s.a, s.b);
+    std::memcpy(dst + k * sizeof(double), &y, sizeof y);
   }
 }
 
 void CoefficientTable::evaluate(double t, Section2& out, std::size_t* segment) const {
-  // One interpolation loop into a flat buffer, copied into the fields' block (no allocation).
-  const Section2Block& b = section2Block();
-  double buf[kMaxSection2Fields];
-  interpolate(section2_, t, buf, segment);
-  std::memcpy(reinterpret_cast<char*>(&out) + b.first, buf, b.n * sizeof(double));
+  // One interpolation loop straight into the fields' block (no allocation, no buffer).
+  interpolate(section2_, t, reinterpret_cast<char*>(&out) + section2Block().first, segment);
   out.t = t;
 }
 

@@ -60,7 +60,7 @@ class CoefficientTable {
     std::vector<double> v, d2;
   };
   Flat flatten(const std::vector<std::vector<double>>& per_node) const;
-  void interpolate(const Flat& f, double t, double* out, std::size_t* segment) const;
+  void interpolate(const Flat& f, double t, void* out, std::size_t* segment) const;  // nfield doubles
 
   std::vector<double> times_;
   std::vector<Section2> nodes_;

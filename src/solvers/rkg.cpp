@@ -1,10 +1,10 @@
 #include "lvsim/solvers/rkg.hpp"
 
+#include "lvsim/model/double_pair.hpp"
 #include "lvsim/model/format.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -72,8 +72,7 @@ void RkgStepper::step(const RkgRhs& f, double t, double h, Eigen::VectorXd& y,
 
 namespace {
 
-// Gill's update of one element, or of two at once as a GCC/Clang vector of two doubles (packed
-// SSE2 arithmetic, lane by lane the same IEEE operations in the same order, so the same values).
+// Gill's update of one element, or of two at once (DoublePair: the same values).
 template <class V>
 void gillUpdate(V k_f, V& y, V& q, double h, double a, double b, double c) {
   const V k = h * k_f;
@@ -83,21 +82,16 @@ void gillUpdate(V k_f, V& y, V& q, double h, double a, double b, double c) {
   q += 3.0 * r_stored - c * k;
 }
 
-using DoublePair = double __attribute__((vector_size(2 * sizeof(double))));
-
 // One Gill stage on the raw arrays (k_f = the stage's f), two elements at a time: the plain loop
 // stayed scalar at -O2 (20 instructions per element, 13 % of an RKG exact run).
 void gillStage(int j, double h, Eigen::Index n, const double* k_f, double* y, double* q) {
   const double a = kGillA[j], b = kGillB[j], c = kGillC[j];
   Eigen::Index i = 0;
   for (; i + 1 < n; i += 2) {
-    DoublePair kv, yv, qv;
-    std::memcpy(&kv, k_f + i, sizeof kv);
-    std::memcpy(&yv, y + i, sizeof yv);
-    std::memcpy(&qv, q + i, sizeof qv);
-    gillUpdate(kv, yv, qv, h, a, b, c);
-    std::memcpy(y + i, &yv, sizeof yv);
-    std::memcpy(q + i, &qv, sizeof qv);
+    DoublePair yv = loadPair(y + i), qv = loadPair(q + i);
+    gillUpdate(loadPair(k_f + i), yv, qv, h, a, b, c);
+    storePair(y + i, yv);
+    storePair(q + i, qv);
   }
   if (i < n) gillUpdate(k_f[i], y[i], q[i], h, a, b, c);
 }
