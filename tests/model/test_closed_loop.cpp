@@ -89,6 +89,38 @@ TEST(CoefficientTable, EveryFieldInterpolatesLikeTable1D) {
   }
 }
 
+// The segment hint (a caller stepping in time) only skips the binary search: the same values bit
+// for bit as without it, whatever the hint holds (forward, backward, on the knots, outside, stale).
+TEST(CoefficientTable, SegmentHintGivesTheSameValues) {
+  std::mt19937_64 rng(12);
+  const std::vector<double> times = {0, 10, 25, 60, 61};
+  std::vector<Section2> nodes;
+  for (double t : times) {
+    PhysicalPoint p = test::randomPhysicalPoint(rng);
+    p.t = t;
+    nodes.push_back(computeSection2(p, Variant::Resolved));
+  }
+  for (Interp interp : {Interp::Linear, Interp::Cubic}) {
+    CoefficientTable table(times, nodes, interp);
+    table.computeCascadeTables();
+    std::size_t hint = 3;  // stale at the start
+    for (double t : {3.7, 4.0, 9.999, 10.0, 10.5, 24.0, 60.0, 60.5, 61.0, 70.0, 2.0, -1.0, 0.0, 25.0, 12.0}) {
+      Section2 plain, hinted;
+      table.evaluate(t, plain);
+      table.evaluate(t, hinted, &hint);
+      std::vector<double> a, b;
+      visitSection2([&](const FieldInfo&, double& x) { a.push_back(x); }, plain);
+      visitSection2([&](const FieldInfo&, double& x) { b.push_back(x); }, hinted);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]) << "field " << k << " t " << t;
+      CascadeCoefficients ka, kb;
+      table.evaluateCascade(t, false, ka);
+      table.evaluateCascade(t, false, kb, &hint);
+      for (std::size_t k = 0; k < ka.K.size(); ++k) EXPECT_EQ(ka.K[k], kb.K[k]) << "K" << k << " t " << t;
+    }
+  }
+}
+
 TEST(CoefficientTable, CascadeTablesInterpolateLinearlyBetweenNodeSets) {
   const std::vector<double> times = {50, 70};
   std::vector<Section2> nodes = {synthetic(1.5e4), synthetic(2.5e4)};
