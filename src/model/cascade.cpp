@@ -45,7 +45,13 @@ bool cascadeKUsed(int n) { return n >= 67 && n <= 163 && !(n >= 74 && n <= 85); 
 
 CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_conditioning) {
   CascadeCoefficients out;
+  computeCascade(c, locked, out, check_conditioning);
+  return out;
+}
+
+void computeCascade(const Section2& c, bool locked, CascadeCoefficients& out, bool check_conditioning) {
   out.locked = locked;
+  out.cond_A_se = 0;
   auto& K = out.K;
   // Held on the stop the engine columns vanish: B_E = C_E = D_E = 0 in every closed form.
   const double B_E = locked ? 0.0 : c.B_E, C_E = locked ? 0.0 : c.C_E, L_E = c.L_E, J_E = c.J_E;
@@ -123,7 +129,6 @@ CascadeCoefficients computeCascade(const Section2& c, bool locked, bool check_co
   K[155] = c.N_eta(1, 2), K[156] = c.N_eta(2, 0), K[157] = c.N_eta(2, 1);
   K[158] = c.N_etadot(0, 1), K[159] = c.N_etadot(0, 2), K[160] = c.N_etadot(1, 0);
   K[161] = c.N_etadot(1, 2), K[162] = c.N_etadot(2, 0), K[163] = c.N_etadot(2, 1);
-  return out;
 }
 
 Vec9 cascadeAccelerations(const CascadeCoefficients& k, const Section2& c, const Vec9& q, const Vec9& qd,
@@ -139,7 +144,7 @@ Vec9 cascadeAccelerations(const CascadeCoefficients& k, const Section2& c, const
   const auto ysd = qd.segment<kTanks>(kYs);
   const Vec3 eta(e1, e2, e3);
 
-  double F[25] = {};
+  double F[25];  // F[1..24], each written before it is read (no zero fill: 30 instructions per call)
   F[1] = c.U_t * phi + aero.Y + c.B_t * beta + c.G_tl.dot(eta) - K[86] * betad - K[87] * db - K[88] * phi;
   F[2] = aero.phi - c.B_r * beta + c.N_rl.dot(ys) + c.G_rl.dot(eta) - K[89] * betad - K[90] * db -
          K[91] * phi;

@@ -1,5 +1,7 @@
 #include "lvsim/model/closed_loop.hpp"
 
+#include "lvsim/model/double_pair.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -17,14 +19,22 @@ struct Segment {
   double a = 1, b = 0, h = 0;  // value = a y_i + b y_{i+1} (+ spline term)
 };
 
-Segment locate(const std::vector<double>& x, double t) {
+// hint (optional, in and out): the segment of the caller's previous time. A caller stepping in
+// time mostly stays on it, and then the binary search (about 90 instructions over the reference
+// table) is skipped: the hint is taken only where upper_bound would give the same segment.
+Segment locate(const std::vector<double>& x, double t, std::size_t* hint = nullptr) {
   Segment s;
   if (x.size() < 2 || t <= x.front()) return s;
   if (t >= x.back()) {
     s.i = x.size() - 2, s.a = 0, s.b = 1, s.h = x.back() - x[s.i];
     return s;
   }
-  s.i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin()) - 1;
+  if (hint && *hint + 1 < x.size() && x[*hint] <= t && t < x[*hint + 1]) {
+    s.i = *hint;
+  } else {
+    s.i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin()) - 1;
+    if (hint) *hint = s.i;
+  }
   s.h = x[s.i + 1] - x[s.i];
   s.b = (t - x[s.i]) / s.h, s.a = 1 - s.b;
   return s;
@@ -33,12 +43,11 @@ Segment locate(const std::vector<double>& x, double t) {
 // The Section 2 fields lie in memory as one block of doubles (checked once against visitSection2,
 // the one field list; a gap or a member that is not a double throws std::logic_error). The table
 // keeps each node's fields in that memory order, so that CoefficientTable::evaluate interpolates
-// them in one vectorised loop and copies the block into the struct at once (the visitor, a call per
-// field, cost 3 450 instructions per interpolation; this about 600).
+// them in one vectorised loop straight into the struct's block (the visitor, a call per field,
+// cost 3 450 instructions per interpolation).
 struct Section2Block {
   std::size_t first = 0, n = 0;  // byte offset of the first field, number of fields
 };
-constexpr std::size_t kMaxSection2Fields = sizeof(Section2) / sizeof(double);
 
 const Section2Block& section2Block() {
   static const Section2Block block = [] {
@@ -153,34 +162,58 @@ CoefficientTable::Flat CoefficientTable::flatten(const std::vector<std::vector<d
   return f;
 }
 
-void CoefficientTable::interpolate(const Flat& f, double t, double* out) const {
+namespace {
+
+// Per field y = a v_i + b v_{i+1} (+ wa d2_i + wb d2_{i+1}) for one field or two (DoublePair):
+// the operations of the earlier Eigen array expression, per element in the same order.
+template <class V>
+V interpolated(V v0, V v1, double a, double b) { return a * v0 + b * v1; }
+template <class V>
+V interpolated(V v0, V v1, V d0, V d1, double a, double b, double wa, double wb) {
+  return interpolated(v0, v1, a, b) + (wa * d0 + wb * d1);
+}
+
+}  // namespace
+
+// Into the bytes at `out` (memcpy per pair: `out` may be the fields' block of a Section2), two
+// fields at a time without a call per field (an Eigen expression into a buffer and its copy into
+// the struct cost 980 instructions per time).
+void CoefficientTable::interpolate(const Flat& f, double t, void* out, std::size_t* hint) const {
   const std::size_t nn = times_.size(), nf = static_cast<std::size_t>(f.nfield);
   const double* v0 = f.v.data();
+  char* dst = static_cast<char*>(out);
   if (nn == 1) {
-    std::copy(v0, v0 + nf, out);
+    std::memcpy(dst, v0, nf * sizeof(double));
     return;
   }
-  const Segment s = locate(times_, t);
+  const Segment s = locate(times_, t, hint);
   v0 += s.i * nf;
-  // Per field y = a v_i + b v_{i+1} (+ wa d2_i + wb d2_{i+1}), as Eigen's packets (no fused
-  // multiply-add: -ffp-contract=off and no FMA target), so the same value as a scalar loop.
-  using Values = Eigen::Map<const Eigen::ArrayXd>;
-  const auto n = static_cast<Eigen::Index>(nf);
-  Eigen::Map<Eigen::ArrayXd> y(out, n);
-  y = s.a * Values(v0, n) + s.b * Values(v0 + nf, n);
+  const double* v1 = v0 + nf;
+  std::size_t k = 0;
   if (interp_ == Interp::Cubic && nn > 2) {
     const double wa = (s.a * s.a * s.a - s.a) * s.h * s.h / 6, wb = (s.b * s.b * s.b - s.b) * s.h * s.h / 6;
     const double* d0 = f.d2.data() + s.i * nf;
-    y += wa * Values(d0, n) + wb * Values(d0 + nf, n);
+    const double* d1 = d0 + nf;
+    for (; k + 1 < nf; k += 2)
+      storePair(dst + k * sizeof(double), interpolated(loadPair(v0 + k), loadPair(v1 + k), loadPair(d0 + k),
+                                                       loadPair(d1 + k), s.a, s.b, wa, wb));
+    if (k < nf) {
+      const double y = interpolated(v0[k], v1[k], d0[k], d1[k], s.a, s.b, wa, wb);
+      std::memcpy(dst + k * sizeof(double), &y, sizeof y);
+    }
+    return;
+  }
+  for (; k + 1 < nf; k += 2)
+    storePair(dst + k * sizeof(double), interpolated(loadPair(v0 + k), loadPair(v1 + k), s.a, s.b));
+  if (k < nf) {
+    const double y = interpolated(v0[k], v1[k], s.a, s.b);
+    std::memcpy(dst + k * sizeof(double), &y, sizeof y);
   }
 }
 
-void CoefficientTable::evaluate(double t, Section2& out) const {
-  // One interpolation loop into a flat buffer, copied into the fields' block (no allocation).
-  const Section2Block& b = section2Block();
-  double buf[kMaxSection2Fields];
-  interpolate(section2_, t, buf);
-  std::memcpy(reinterpret_cast<char*>(&out) + b.first, buf, b.n * sizeof(double));
+void CoefficientTable::evaluate(double t, Section2& out, std::size_t* segment) const {
+  // One interpolation loop straight into the fields' block (no allocation, no buffer).
+  interpolate(section2_, t, reinterpret_cast<char*>(&out) + section2Block().first, segment);
   out.t = t;
 }
 
@@ -212,10 +245,10 @@ void CoefficientTable::computeCascadeTables() {
   setCascadeTables(std::move(f), std::move(l));
 }
 
-void CoefficientTable::evaluateCascade(double t, bool locked, CascadeCoefficients& out) const {
+void CoefficientTable::evaluateCascade(double t, bool locked, CascadeCoefficients& out, std::size_t* segment) const {
   if (!hasCascadeTables()) throw std::logic_error("coefficient table has no cascade tables");
   double buf[164 + 9 + 10 + 1];
-  interpolate(locked ? cascade_locked_flat_ : cascade_free_flat_, t, buf);
+  interpolate(locked ? cascade_locked_flat_ : cascade_free_flat_, t, buf, segment);
   std::copy(buf, buf + 164, out.K.begin());
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) out.C(j, i) = buf[164 + 3 * j + i];
@@ -365,7 +398,7 @@ Eigen::VectorXd Outputs::values() const {
 
 void ClosedLoopVehicle::updateCoefficients(double t) {
   if (t == cache_t_) return;
-  table_.evaluate(t, c_);
+  table_.evaluate(t, c_, &segment_);
   k_free_ok_ = k_locked_ok_ = false;  // the cascade sets follow on demand (cascadeSet)
   lu_free_ok_ = lu_held_ok_ = false;  // and so does the LU of M (massLu)
   cache_t_ = t;
@@ -379,9 +412,9 @@ const CascadeCoefficients& ClosedLoopVehicle::cascadeSet(bool locked) {
   CascadeCoefficients& k = locked ? k_locked_ : k_free_;
   if (!ok) {
     if (options_.accel == AccelMethod::CascadeExact) {
-      k = computeCascade(c_, locked, false);  // conditioning checked at construction
+      computeCascade(c_, locked, k, false);  // conditioning checked at construction
     } else {
-      table_.evaluateCascade(cache_t_, locked, k);
+      table_.evaluateCascade(cache_t_, locked, k, &segment_);
     }
     ok = true;
   }
@@ -437,9 +470,12 @@ void ClosedLoopVehicle::checkCascadeConditioning() const {
     if (!p.error.empty()) throw std::domain_error(p.error);
 }
 
-ClosedLoopVehicle::Affine ClosedLoopVehicle::realAffine(double t) const {
+// The wind alpha_w(t) is kept for the evaluations at one time, like the coefficients (its table
+// search was 3 % of an RKG exact run).
+ClosedLoopVehicle::Affine ClosedLoopVehicle::realAffine(double t) {
+  if (t != wind_t_) wind_ = alpha_w_.empty() ? 0.0 : alpha_w_(t), wind_t_ = t;
   Affine a;
-  a.alpha_w = alpha_w_.empty() ? 0.0 : alpha_w_(t);
+  a.alpha_w = wind_;
   a.beta_max = stop_.beta_max;
   return a;
 }
@@ -508,7 +544,8 @@ void ClosedLoopVehicle::evaluate(double t, const double* y, GimbalMode mode, con
   if (!one && control_.option2_printed_form) s.beta_c += g.g3 * qd(kY) + g.g4 * s.qdd(kY);  // E8 as printed
 
   if (!ydot) return;
-  for (int i = 0; i < kDof; ++i) ydot[i] = qd(i), ydot[kDof + i] = s.qdd(i);
+  std::memcpy(ydot, qd.data(), kDof * sizeof(double));  // (an element loop: 64 instructions)
+  std::memcpy(ydot + kDof, s.qdd.data(), kDof * sizeof(double));
   if (mode != GimbalMode::Free) ydot[kBeta] = ydot[kDof + kBeta] = 0.0;  // beta held at the stop
   rate_.derivative(x_rate, s.r_i, ydot + lay_.rate);
   pos_.derivative(x_pos, u_pos, ydot + lay_.pos);

@@ -45,8 +45,11 @@ class CoefficientTable {
   void computeCascadeTables();  // computeCascade at every node (what the 1967 Data Program did)
   bool hasCascadeTables() const { return !cascade_free_.empty(); }
 
-  void evaluate(double t, Section2& out) const;  // out.t = t
-  void evaluateCascade(double t, bool locked, CascadeCoefficients& out) const;  // needs the tables
+  // out.t = t. segment (optional, in and out): the table segment of the caller's previous time, a
+  // hint for a caller stepping in time (the same values with or without it).
+  void evaluate(double t, Section2& out, std::size_t* segment = nullptr) const;
+  void evaluateCascade(double t, bool locked, CascadeCoefficients& out,
+                       std::size_t* segment = nullptr) const;  // needs the tables
   const std::vector<double>& breakpoints() const { return times_; }
   const std::vector<Section2>& nodes() const { return nodes_; }
   Interp interp() const { return interp_; }
@@ -57,7 +60,7 @@ class CoefficientTable {
     std::vector<double> v, d2;
   };
   Flat flatten(const std::vector<std::vector<double>>& per_node) const;
-  void interpolate(const Flat& f, double t, double* out) const;
+  void interpolate(const Flat& f, double t, void* out, std::size_t* segment) const;  // nfield doubles
 
   std::vector<double> times_;
   std::vector<Section2> nodes_;
@@ -259,7 +262,7 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   const CascadeCoefficients& cascadeSet(bool locked);
   const Eigen::PartialPivLU<Mat9>& massLu(GimbalMode mode);
   void checkCascadeConditioning() const;
-  Affine realAffine(double t) const;
+  Affine realAffine(double t);
   RigidAero rigidAero(double t, double alpha, const Affine& a) const;
   Vec9 accelerations(const Vec9& q, const Vec9& qd, double beta_A, double alpha, const RigidAero& aero,
                      GimbalMode mode, double beta_max);
@@ -286,8 +289,9 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   double segment_t0_ = std::numeric_limits<double>::infinity();  // no segment: right values
   std::vector<double> gain_breaks_;
   bool aero_table_active_ = false;
-  // Cache of the coefficients at cache_t_.
+  // Cache of the coefficients at cache_t_, and the table segment of the last new time (a hint).
   double cache_t_;
+  std::size_t segment_ = 0;
   Section2 c_;
   CascadeCoefficients k_free_, k_locked_;
   bool k_free_ok_ = false, k_locked_ok_ = false;  // the set is that of cache_t_
@@ -296,6 +300,7 @@ class ClosedLoopVehicle : public HybridOde, public MassMatrixForm {
   // The gains at gains_t_ in the segment that began at gains_t0_ (gainsAt; NaN: none yet).
   double gains_t_ = std::numeric_limits<double>::quiet_NaN(), gains_t0_ = 0;
   Gains gains_{};
+  double wind_t_ = std::numeric_limits<double>::quiet_NaN(), wind_ = 0;  // alpha_w at wind_t_ (realAffine)
   Eigen::VectorXd work_;
   // Work vectors sized once (the RHS, Jacobian and mass-matrix paths allocate nothing): jacobian()'s
   // unit vector and column (the column also massMatrix()'s), and y = 0.
