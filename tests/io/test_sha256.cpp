@@ -83,7 +83,7 @@ TEST(Sha256, BestEngineFollowsTheCpu) {
   EXPECT_EQ(Sha256::best(), Sha256::hasShaExtensions() ? Engine::ShaExtensions : Engine::Portable);
   EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   if (!Sha256::hasShaExtensions()) {
-    EXPECT_THROW(Sha256(Engine::ShaExtensions), std::invalid_argument);
+    EXPECT_THROW((void)Sha256(Engine::ShaExtensions), std::invalid_argument);
   }
 }
 
