@@ -166,9 +166,10 @@ Sha256& Sha256::update(const void* data, std::size_t n) {
     compress_(h_.data(), buf_.data(), 1);
     buffered_ = 0;
   }
-  const std::size_t whole = n / 64;  // whole blocks straight from the input, in one call
-  compress_(h_.data(), p, whole);
-  p += 64 * whole, n -= 64 * whole;
+  if (const std::size_t whole = n / 64; whole > 0) {  // whole blocks straight from the input, in one call
+    compress_(h_.data(), p, whole);
+    p += 64 * whole, n -= 64 * whole;
+  }
   std::memcpy(buf_.data(), p, n);
   buffered_ = n;
   return *this;
