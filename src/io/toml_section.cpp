@@ -1,10 +1,12 @@
 #include "lvsim/io/toml_section.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string_view>
 
 #include "lvsim/io/input_limits.hpp"
 #include "lvsim/io/number.hpp"
@@ -27,9 +29,29 @@ std::optional<double> boundedNumber(const toml::node& n, std::string& why) {
   return v;
 }
 
-std::string trimCell(const std::string& s) {
+std::string_view trimCell(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  return b == std::string_view::npos ? std::string_view() : s.substr(b, e - b + 1);
+}
+
+// The cells of a CSV line: split at every comma (n commas, n + 1 cells), each trimmed.
+template <class F>  // f(index, cell)
+std::size_t forEachCell(std::string_view line, F f) {
+  std::size_t i = 0;
+  for (std::size_t from = 0;; ++i) {
+    const std::size_t comma = line.find(',', from);
+    f(i, trimCell(line.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from)));
+    if (comma == std::string_view::npos) return i + 1;
+    from = comma + 1;
+  }
+}
+
+std::string readWholeFile(const std::string& file, const std::string& column) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, column, 0, "cannot open CSV file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return std::move(text).str();
 }
 
 }  // namespace
@@ -43,33 +65,36 @@ toml::table parseTomlFile(const std::string& file) {
   }
 }
 
+// One pass over the file's text with views into it: the vehicle's tables read a column each from
+// the same 330 kB file, and a copy of every cell per line per column was most of `lvsim data`.
 std::vector<double> readCsvColumn(const std::string& file, const std::string& column) {
   requireInputFile(file, column);
-  std::ifstream in(file);
-  if (!in) throw InputError(file, column, 0, "cannot open CSV file");
-  std::string lineText;
+  const std::string text = readWholeFile(file, column);
   long lineNo = 0, col = -1;
   std::size_t nfields = 0;
   std::vector<double> out;
-  while (std::getline(in, lineText)) {
+  for (std::size_t from = 0; from < text.size();) {
+    const std::size_t end = std::min(text.find('\n', from), text.size());
+    const std::string_view line(text.data() + from, end - from);
+    from = end + 1;
     ++lineNo;
-    if (lineText.empty() || lineText[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(lineText);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(trimCell(cell));
-    if (!lineText.empty() && lineText.back() == ',') cells.emplace_back();
+    if (line.empty() || line[0] == '#') continue;
     if (col < 0) {
-      for (std::size_t i = 0; i < cells.size(); ++i)
-        if (cells[i] == column) col = static_cast<long>(i);
+      nfields = forEachCell(line, [&](std::size_t i, std::string_view cell) {
+        if (cell == column) col = static_cast<long>(i);
+      });
       if (col < 0) throw InputError(file, column, lineNo, "no such column in the header");
-      nfields = cells.size();
       continue;
     }
-    if (cells.size() != nfields)  // ragged rows would shift columns silently
+    std::string_view cell;
+    const std::size_t n = forEachCell(line, [&](std::size_t i, std::string_view c) {
+      if (static_cast<long>(i) == col) cell = c;
+    });
+    if (n != nfields)  // ragged rows would shift columns silently
       throw InputError(file, column, lineNo, "expected " + std::to_string(nfields) + " fields (as the header), found " +
-                                                 std::to_string(cells.size()));
+                                                 std::to_string(n));
     std::string why;
-    const std::optional<double> v = parseDecimal(cells[col], &why);
+    const std::optional<double> v = parseDecimal(cell, &why);
     if (!v) throw InputError(file, column, lineNo, why);
     if (!withinMagnitude(*v))
       throw InputError(file, column, lineNo, "magnitude above " + std::string(kMaxMagnitudeText));
