@@ -53,19 +53,25 @@ void expectJacobiansAgree(const Eigen::MatrixXd& J, const Eigen::MatrixXd& Jfd) 
   }
 }
 
-}  // namespace
-
-// ----- coefficient table ------------------------------------------------------------------------
-
-TEST(CoefficientTable, EveryFieldInterpolatesLikeTable1D) {
-  std::mt19937_64 rng(11);
-  const std::vector<double> times = {0, 10, 25, 60};
+// Section 2 of a random physical point at each time (seeded).
+std::vector<Section2> randomNodes(unsigned seed, const std::vector<double>& times) {
+  std::mt19937_64 rng(seed);
   std::vector<Section2> nodes;
   for (double t : times) {
     PhysicalPoint p = test::randomPhysicalPoint(rng);
     p.t = t;
     nodes.push_back(computeSection2(p, Variant::Resolved));
   }
+  return nodes;
+}
+
+}  // namespace
+
+// ----- coefficient table ------------------------------------------------------------------------
+
+TEST(CoefficientTable, EveryFieldInterpolatesLikeTable1D) {
+  const std::vector<double> times = {0, 10, 25, 60};
+  std::vector<Section2> nodes = randomNodes(11, times);
   for (Interp interp : {Interp::Linear, Interp::Cubic}) {
     const CoefficientTable table(times, nodes, interp);
     for (double t : {-5.0, 0.0, 3.7, 10.0, 31.0, 60.0, 80.0}) {
@@ -92,14 +98,8 @@ TEST(CoefficientTable, EveryFieldInterpolatesLikeTable1D) {
 // The segment hint (a caller stepping in time) only skips the binary search: the same values bit
 // for bit as without it, whatever the hint holds (forward, backward, on the knots, outside, stale).
 TEST(CoefficientTable, SegmentHintGivesTheSameValues) {
-  std::mt19937_64 rng(12);
   const std::vector<double> times = {0, 10, 25, 60, 61};
-  std::vector<Section2> nodes;
-  for (double t : times) {
-    PhysicalPoint p = test::randomPhysicalPoint(rng);
-    p.t = t;
-    nodes.push_back(computeSection2(p, Variant::Resolved));
-  }
+  std::vector<Section2> nodes = randomNodes(12, times);
   for (Interp interp : {Interp::Linear, Interp::Cubic}) {
     CoefficientTable table(times, nodes, interp);
     table.computeCascadeTables();
