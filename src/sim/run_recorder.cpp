@@ -7,10 +7,19 @@
 
 namespace lvsim {
 
+namespace {
+
+// The first n samples of each of `width` columns, from a block of capacity `from_cap` to one of `to_cap`.
+void copyColumns(const double* from, std::size_t from_cap, std::size_t width, std::size_t n, double* to,
+                 std::size_t to_cap) {
+  for (std::size_t j = 0; j < width; ++j) std::copy_n(from + j * from_cap, n, to + j * to_cap);
+}
+
+}  // namespace
+
 SampleColumns::SampleColumns(const SampleColumns& o) : width_(o.width_) {
   reserve(o.size_);
-  for (std::size_t j = 0; j < width_; ++j)
-    std::copy_n(o.data_.get() + j * o.capacity_, o.size_, data_.get() + j * capacity_);
+  copyColumns(o.data_.get(), o.capacity_, width_, o.size_, data_.get(), capacity_);
   size_ = o.size_;
 }
 
@@ -46,8 +55,7 @@ Eigen::VectorXd SampleColumns::row(std::size_t k) const {
 void SampleColumns::reserve(std::size_t samples) {
   if (samples <= capacity_) return;
   std::unique_ptr<double[]> grown(new double[width_ * samples]);  // uninitialized: untouched room costs nothing
-  for (std::size_t j = 0; j < width_; ++j)
-    std::copy_n(data_.get() + j * capacity_, size_, grown.get() + j * samples);
+  copyColumns(data_.get(), capacity_, width_, size_, grown.get(), samples);
   data_ = std::move(grown);
   capacity_ = samples;
 }

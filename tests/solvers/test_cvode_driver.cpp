@@ -126,6 +126,14 @@ ClosedFormRun decayRun(ExponentialDecay& m, const CvodeOptions& o) {
   return c;
 }
 
+// The decay run of every nonlinear solver: it succeeds, samples the 41 grid points and stays within
+// 1e-8 of the closed form (the bound above).
+void expectDecayMatchesClosedForm(const ClosedFormRun& c) {
+  ASSERT_EQ(c.r.status, RunStatus::ok) << c.r.message;
+  ASSERT_EQ(c.rec.samples.size(), 41u);
+  EXPECT_LT(c.err, 1e-8);
+}
+
 ClosedFormRun oscillatorRun(HarmonicOscillator& m, const CvodeOptions& o, bool sample_steps) {
   Eigen::VectorXd y0(2);
   y0 << 1, 0.5;
@@ -143,9 +151,7 @@ ClosedFormRun oscillatorRun(HarmonicOscillator& m, const CvodeOptions& o, bool s
 TEST_P(SmoothProblems, ExponentialDecayMatchesClosedForm) {
   ExponentialDecay m({1.0, 10.0, 0.1});
   const ClosedFormRun c = decayRun(m, options());
-  ASSERT_EQ(c.r.status, RunStatus::ok) << c.r.message;
-  ASSERT_EQ(c.rec.samples.size(), 41u);
-  EXPECT_LT(c.err, 1e-8);
+  ASSERT_NO_FATAL_FAILURE(expectDecayMatchesClosedForm(c));
   EXPECT_EQ(c.rec.samples.back().t, 2.0);
   expectStatsMatchModel(c.r, m);
 }
@@ -242,9 +248,7 @@ class FixedPoint : public testing::TestWithParam<FixedPointCase> {
 TEST_P(FixedPoint, ExponentialDecayMatchesClosedForm) {
   ExponentialDecay m({1.0, 10.0, 0.1});
   const ClosedFormRun c = decayRun(m, options());
-  ASSERT_EQ(c.r.status, RunStatus::ok) << c.r.message;
-  ASSERT_EQ(c.rec.samples.size(), 41u);
-  EXPECT_LT(c.err, 1e-8);
+  ASSERT_NO_FATAL_FAILURE(expectDecayMatchesClosedForm(c));
   expectNoNewtonWork(c.r, m);
 }
 
